@@ -1,0 +1,1 @@
+"""Experiments for moto-brake: offline closed loop, bags, evaluation, plots, the CLI."""

@@ -1,0 +1,58 @@
+"""The ``moto-brake`` command line: one sub-command per module in ``commands/``.
+
+Command modules import their heavy dependencies (rclpy, matplotlib, rosbags) inside their
+handlers, so ``moto-brake --help`` and the offline commands start fast.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from moto_brake_sim import ros_env
+
+# Order is the order of ``moto-brake --help``.
+COMMANDS = (
+    "node",
+    "simulate",
+    "compare",
+    "design_gains",
+    "launch",
+    "demo",
+    "info",
+    "play",
+    "bag",
+    "evaluate",
+    "replay_check",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="moto-brake",
+        description="Motorcycle wheel-slip braking control by switched second-order sliding "
+                    "modes: run nodes, scenarios, bags and evaluations.")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"moto_brake_eval.commands.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"moto_brake_eval.commands.{name}":
+                raise
+            continue  # a sub-command that this checkout does not have yet
+        module.register(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    ros_env.prepare()
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Sub-commands of `moto-brake`: each module has register(subparsers)."""

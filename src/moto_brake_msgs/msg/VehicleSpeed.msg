@@ -1,0 +1,6 @@
+# Measured longitudinal speed of the vehicle's centre of mass, one sample.
+
+std_msgs/Header header     # stamp: time the sample was taken
+uint64 sample              # sample index k, same k as the WheelSpeeds of the same instant
+float64 speed              # vehicle speed v [m/s], >= 0
+bool valid                 # false: dropped sample (value is the last good one)

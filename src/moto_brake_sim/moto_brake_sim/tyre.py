@@ -1,0 +1,62 @@
+"""Burckhardt tyre-road friction, paper eq. (24).
+
+``mu(lambda) = theta1 (1 - exp(-theta2 lambda)) - theta3 lambda`` for braking slip
+``lambda`` in [0, 1]. For negative slip (wheel faster than the vehicle, which only
+happens transiently) the curve is continued as an odd function, so the force always
+pushes the slip back towards zero and mu is continuous with its first derivative.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+def burckhardt_mu(slip: float, theta1: float, theta2: float, theta3: float) -> float:
+    """Friction coefficient (24); odd continuation for slip < 0."""
+    if slip >= 0.0:
+        return theta1 * (1.0 - math.exp(-theta2 * slip)) - theta3 * slip
+    return -(theta1 * (1.0 - math.exp(theta2 * slip)) + theta3 * slip)
+
+
+def burckhardt_dmu(slip: float, theta1: float, theta2: float, theta3: float) -> float:
+    """d mu / d slip of (24) (even in slip, from the odd continuation)."""
+    a = -slip if slip < 0.0 else slip
+    return theta1 * theta2 * math.exp(-theta2 * a) - theta3
+
+
+@dataclass(frozen=True)
+class BurckhardtRoad:
+    """One road surface: the three parameters of (24)."""
+
+    name: str
+    theta1: float
+    theta2: float
+    theta3: float
+
+    def mu(self, slip: float) -> float:
+        return burckhardt_mu(slip, self.theta1, self.theta2, self.theta3)
+
+    def dmu(self, slip: float) -> float:
+        return burckhardt_dmu(slip, self.theta1, self.theta2, self.theta3)
+
+    @property
+    def peak_slip(self) -> float:
+        """argmax of mu over slip in [0, 1].
+
+        From dmu = 0: ``ln(theta1 theta2 / theta3) / theta2``. A curve that never
+        falls (theta3 = 0, e.g. ice) or whose peak lies beyond full lock peaks at 1;
+        such roads have no useful peak and scenarios pick their set-point explicitly.
+        """
+        t1, t2, t3 = self.theta1, self.theta2, self.theta3
+        if t3 <= 0.0 or t1 * t2 <= t3:
+            return 1.0 if t1 * t2 > t3 else 0.0
+        return min(1.0, math.log(t1 * t2 / t3) / t2)
+
+    @property
+    def peak_mu(self) -> float:
+        return self.mu(self.peak_slip)
+
+    @property
+    def locked_mu(self) -> float:
+        """mu at slip 1 (locked wheel)."""
+        return self.mu(1.0)
