@@ -194,6 +194,10 @@ def to_parameters(cfg: ControllerConfig) -> dict[str, Any]:
                     out[f"{f.name}.{g.name}"] = [float(v) for v in x] if isinstance(x, tuple) else float(x)
         else:
             out[f.name] = [float(v) for v in val] if isinstance(val, tuple) else val
+    # ROS cannot declare an empty array with a type: [0.0] stands for "none"
+    for k, v in out.items():
+        if isinstance(v, list) and not v:
+            out[k] = [0.0]
     return out
 
 

@@ -1,0 +1,280 @@
+"""``slip_controller``: one wheel's S-SOSM slip controller as a ROS 2 node.
+
+Subscribes (relative to the node namespace, default ``/moto``):
+  ``wheel_speeds`` (WheelSpeeds), ``vehicle_speed`` (VehicleSpeed),
+  ``slip_setpoint/<wheel>`` (SlipSetpoint)
+Publishes:
+  ``brake_torque/<wheel>`` (BrakeTorqueCommand), ``controller_state/<wheel>`` (SlipControllerState)
+
+A command answers sample ``k`` once wheel speed, vehicle speed (and, with
+``sync_setpoint``, the set-point) of sample ``k`` are in (:mod:`..sample_sync`), so a
+lockstep run is bit-identical to the offline loop. The law itself is
+:class:`moto_brake_control.controller.SlipController`; this node only adapts messages and
+parameters to it.
+
+Parameters: ``wheel`` (front|rear), ``config`` (a controller YAML by name or path whose
+values become the defaults), every entry of :data:`moto_brake_control.config.PARAMETERS`
+(``controller``, ``front.V``, ...), ``wheel_radius`` (0: from the vehicle file),
+``sync_setpoint``, ``default_setpoint``, ``stale_timeout``. Gains that break (4)/(17)/(19)
+are refused at start-up (exit status 2) and at ``set_parameters`` (the reason says which
+inequality).
+
+Watchdog: when no complete sample arrived for ``stale_timeout`` seconds of the node's
+clock (sim time under ``use_sim_time``), the controller enters its fail-safe (hold, then
+ramp down: ``invalid_hold_time``, ``release_rate``) and flags FAULT_STALE; NaN/inf or
+invalid samples do the same through the law itself. Good samples clear it.
+"""
+from __future__ import annotations
+
+import sys
+
+from builtin_interfaces.msg import Time
+from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor,
+                                SetParametersResult)
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from moto_brake_msgs.msg import (BrakeTorqueCommand, SlipControllerState, SlipSetpoint,
+                                 VehicleSpeed, WheelSpeeds)
+from moto_brake_control.config import (PARAMETERS, ControllerConfig,
+                                       config_from_parameters, load_controller_config,
+                                       to_parameters, validate_controller_config)
+from moto_brake_control.controller import (CONTROLLER_CODES, FAULT_INVALID, FAULT_STALE,
+                                           SlipController)
+from moto_brake_control.sample_sync import SampleAssembler
+from moto_brake_sim.nodes.qos import control_qos
+from moto_brake_sim.nodes.runner import run_nodes
+
+WHEELS = ("front", "rear")
+
+
+class StartupError(RuntimeError):
+    """The node cannot start with the parameters it was given; the message says why."""
+
+
+class SlipControllerNode(Node):
+    """One wheel's controller; named ``slip_controller_<wheel>`` unless remapped."""
+
+    def __init__(self, wheel: str | None = None, **kwargs):
+        kwargs.setdefault("namespace", "/moto")
+        name = kwargs.pop("node_name", None) or \
+            (f"slip_controller_{wheel}" if wheel in WHEELS else "slip_controller")
+        if wheel is not None:
+            overrides = list(kwargs.pop("parameter_overrides", []))
+            overrides.append(Parameter("wheel", value=wheel))
+            kwargs["parameter_overrides"] = overrides
+        super().__init__(name, **kwargs)
+        self.wheel = self._declare_str("wheel", "front", "front | rear", read_only=True)
+        if self.wheel not in WHEELS:
+            raise StartupError(f"parameter wheel = {self.wheel!r} must be front or rear")
+        config_name = self._declare_str(
+            "config", "", "controller YAML (name in config/controllers or a path) giving "
+            "the defaults of the gain parameters", read_only=True)
+        base = load_controller_config(config_name, validate=False) if config_name \
+            else ControllerConfig()
+        self._declare_gain_parameters(to_parameters(base))
+        radius = self.declare_parameter(
+            "wheel_radius", 0.0, _descriptor("rolling radius [m]; 0 = from the vehicle "
+                                             "file", read_only=True)).value
+        if radius <= 0.0:
+            from moto_brake_sim.params import load_vehicle
+
+            vehicle = load_vehicle(self._declare_str(
+                "vehicle_config", "", "vehicle YAML path; empty = default", read_only=True)
+                or None)
+            radius = vehicle.r_f if self.wheel == "front" else vehicle.r_r
+        self.sync_setpoint = self.declare_parameter(
+            "sync_setpoint", True, _descriptor(
+                "answer a sample only with the set-point published for it (lockstep with "
+                "the simulator's set-points); false: use the latest set-point received",
+                read_only=True)).value
+        default_setpoint = self.declare_parameter(
+            "default_setpoint", 0.1, _descriptor(
+                "set-point used before any is received (sync_setpoint false)", 0.0, 0.99)
+        ).value
+        self.stale_timeout = self.declare_parameter(
+            "stale_timeout", 0.05, _descriptor(
+                "age [s] of the last complete sample that trips the watchdog", 1e-3, 10.0)
+        ).value
+
+        self.config = self._config_from_parameters({})
+        reasons = validate_controller_config(self.config)
+        if reasons:
+            raise StartupError("controller parameters refused: " + "; ".join(reasons))
+        self.core = SlipController(self.config, self.wheel, wheel_radius=radius)
+        self.controller_code = CONTROLLER_CODES[self.config.controller]
+        self.wheel_code = WHEELS.index(self.wheel)
+        self.sync = SampleAssembler(self.sync_setpoint, default_setpoint)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        qos = control_qos()
+        self.cmd_pub = self.create_publisher(BrakeTorqueCommand, f"brake_torque/{self.wheel}", qos)
+        self.state_pub = self.create_publisher(SlipControllerState,
+                                               f"controller_state/{self.wheel}", qos)
+        attr = self.wheel  # WheelSpeeds.front / .rear
+        valid_attr = f"{self.wheel}_valid"
+        self.create_subscription(
+            WheelSpeeds, "wheel_speeds",
+            lambda m: self._on_input(self.sync.wheel(
+                m.sample, m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec,
+                getattr(m, attr), getattr(m, valid_attr)), m), qos)
+        self.create_subscription(
+            VehicleSpeed, "vehicle_speed",
+            lambda m: self._on_input(self.sync.vehicle(m.sample, m.speed, m.valid), m), qos)
+        self.create_subscription(
+            SlipSetpoint, f"slip_setpoint/{self.wheel}",
+            lambda m: self._on_input(self.sync.setpoint(m.sample, m.slip), m), qos)
+        self._cmd = BrakeTorqueCommand(wheel=self.wheel_code)
+        self._state = SlipControllerState(wheel=self.wheel_code,
+                                          controller=self.controller_code)
+        self._last_input = None
+        self._last_good_time = None
+        self._watchdog_time = None
+        # The watchdog looks at the node clock but is woken by a steady timer, so it
+        # costs nothing per sample and still runs when sim time stands still.
+        self.create_timer(min(0.01, self.stale_timeout / 2), self._watchdog,
+                          clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.get_logger().info(
+            f"{self.config.controller} on the {self.wheel} wheel, r = {radius:.3f} m, "
+            f"{self.config.n_regions} region(s), dt = {self.core.dt:g} s")
+
+    # ---------------------------------------------------------------- parameters
+    def _declare_str(self, name, default, text, read_only=False) -> str:
+        return self.declare_parameter(name, default, _descriptor(text, read_only=read_only)).value
+
+    def _declare_gain_parameters(self, defaults: dict) -> None:
+        for spec in PARAMETERS:
+            descriptor = _descriptor(spec.description, spec.min, spec.max, spec.read_only)
+            try:
+                self.declare_parameter(spec.name, defaults[spec.name], descriptor)
+            except Exception as exc:  # wrong type in a params file, out of range, ...
+                raise StartupError(f"parameter {spec.name}: {exc} (expected a value like "
+                                   f"{defaults[spec.name]!r})") from None
+
+    def _config_from_parameters(self, changes: dict) -> ControllerConfig:
+        values = {spec.name: self.get_parameter(spec.name).value for spec in PARAMETERS}
+        values.update(changes)
+        return config_from_parameters(values)
+
+    def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
+        gain_names = {spec.name for spec in PARAMETERS}
+        changes = {p.name: p.value for p in params if p.name in gain_names}
+        if not changes:
+            return SetParametersResult(successful=True)
+        try:
+            candidate = self._config_from_parameters(changes)
+        except ValueError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        reasons = validate_controller_config(candidate)
+        if reasons:
+            return SetParametersResult(successful=False, reason="; ".join(reasons))
+        # Applied now; the executor is single-threaded, so the next sample is the
+        # first to see the new gains.
+        self.core.retune(candidate)
+        self.config = candidate
+        self.get_logger().info(f"retuned: {changes}")
+        return SetParametersResult(successful=True)
+
+    # ---------------------------------------------------------------- samples
+    def _on_input(self, ready, msg) -> None:
+        if ready is None:
+            if msg.sample == 0 and self.sync.last_answered > 0 and \
+                    isinstance(msg, WheelSpeeds):
+                self._new_run()
+            return
+        self._last_input = ready
+        self._last_good_time = self.get_clock().now().nanoseconds
+        out = self.core.step(ready.wheel_speed, ready.vehicle_speed, ready.slip_setpoint,
+                             ready.valid)
+        self._publish(ready.sample, msg.header.stamp, out, 0)
+
+    def _new_run(self) -> None:
+        # The simulator restarted at sample 0: a new run, the controller starts afresh.
+        self.get_logger().info("sample index went back to 0: new run, controller reset")
+        self.core.reset()
+        self.sync.reset()
+
+    def _watchdog(self) -> None:
+        last = self._last_input
+        if last is None:
+            return
+        now = self.get_clock().now().nanoseconds
+        age = (now - self._last_good_time) * 1e-9
+        if age <= self.stale_timeout:
+            self._watchdog_time = None
+            return
+        # Run the law's fail-safe once per control period that went by without data.
+        previous = self._watchdog_time if self._watchdog_time is not None else \
+            self._last_good_time + int(self.stale_timeout * 1e9)
+        periods = int((now - previous) * 1e-9 / self.core.dt)
+        if periods <= 0:
+            return
+        self._watchdog_time = previous + int(periods * self.core.dt * 1e9)
+        for _ in range(periods):
+            out = self.core.step(last.wheel_speed, last.vehicle_speed, last.slip_setpoint,
+                                 False)
+        from builtin_interfaces.msg import Time
+
+        stamp = Time(sec=now // 1_000_000_000, nanosec=now % 1_000_000_000)
+        self._publish(last.sample, stamp, out, FAULT_STALE)
+
+    def _publish(self, sample: int, stamp, out, extra_flags: int) -> None:
+        cmd = self._cmd
+        cmd.header.stamp = stamp
+        cmd.sample = sample
+        cmd.torque = out.torque
+        cmd.mode = out.mode
+        self.cmd_pub.publish(cmd)
+        st = self._state
+        st.header.stamp = stamp
+        st.sample = sample
+        st.phase = out.phase
+        st.mode = out.mode
+        st.region = out.region
+        st.slip = out.slip
+        st.slip_setpoint = out.setpoint
+        st.sliding_variable = out.s
+        st.sliding_variable_rate = out.s_dot_hat
+        st.z_max = out.z_max
+        st.alpha = out.alpha
+        st.gain = out.V
+        st.torque_rate = out.torque_rate
+        st.torque = out.torque
+        st.vehicle_speed = self._last_input.vehicle_speed
+        st.fault_flags = (out.fault_flags & ~FAULT_INVALID) | extra_flags if extra_flags else out.fault_flags
+        st.region_switches = out.region_switches
+        self.state_pub.publish(st)
+
+
+def _descriptor(text, lo=None, hi=None, read_only=False):
+    d = ParameterDescriptor(description=text, read_only=read_only)
+    if lo is not None and hi is not None:
+        d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi))]
+    return d
+
+
+def create_node(wheel: str | None = None, **kwargs) -> SlipControllerNode:
+    """Build the node in an initialised rclpy context (kwargs go to ``rclpy.node.Node``)."""
+    return SlipControllerNode(wheel, **kwargs)
+
+
+def wheel_from_arguments(argv: list[str]) -> str | None:
+    """The ``wheel`` given as ``-p wheel:=X`` on the command line (to name the node)."""
+    for i, arg in enumerate(argv[:-1]):
+        if arg in ("-p", "--param") and argv[i + 1].startswith("wheel:="):
+            return argv[i + 1].split(":=", 1)[1]
+    return None
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = list(sys.argv if argv is None else argv)
+    wheel = wheel_from_arguments(args)
+    # the wheel parameter itself still comes from the command line; only the name uses it
+    return run_nodes(lambda context: [create_node(
+        context=context, node_name=f"slip_controller_{wheel}" if wheel in WHEELS else None)],
+        args, errors=(StartupError, ValueError))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

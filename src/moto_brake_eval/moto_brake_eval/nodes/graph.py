@@ -1,0 +1,59 @@
+"""``graph``: simulator + front and rear slip controllers composed in one process.
+
+One EventsExecutor spins all three nodes: the fastest lockstep configuration (no
+cross-process hop per sample) and the one integration tests use. Arguments::
+
+    graph --scenario paper_steps --controller fs_sosm [--mode lockstep|realtime]
+          [--exit-on-finish] [--ros-args ...]
+
+``--ros-args`` after ours apply to all three nodes (e.g. ``-p use_sim_time:=true``).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rclpy.parameter import Parameter
+
+from moto_brake_control.nodes.slip_controller import StartupError as ControllerStartupError
+from moto_brake_control.nodes.slip_controller import create_node as create_controller
+from moto_brake_sim.errors import ConfigError
+from moto_brake_sim.nodes.runner import run_nodes
+from moto_brake_sim.nodes.simulator import StartupError as SimulatorStartupError
+from moto_brake_sim.nodes.simulator import create_node as create_simulator
+
+
+def compose(context, scenario: str, controller: str, mode: str = "lockstep",
+            exit_on_finish: bool = False, namespace: str = "/moto",
+            simulator_overrides: list[Parameter] = (), controller_overrides: list[Parameter] = ()):
+    """The three nodes of a scenario run, in ``context``."""
+    sim = create_simulator(context=context, namespace=namespace, parameter_overrides=[
+        Parameter("scenario", value=scenario), Parameter("mode", value=mode),
+        Parameter("exit_on_finish", value=exit_on_finish), *simulator_overrides])
+    controllers = [create_controller(wheel, context=context, namespace=namespace,
+                                     parameter_overrides=[Parameter("config", value=controller),
+                                                          *controller_overrides])
+                   for wheel in ("front", "rear")]
+    return [sim, *controllers]
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = list(sys.argv if argv is None else argv)
+    ours, ros = (args[1:args.index("--ros-args")], args[args.index("--ros-args"):]) \
+        if "--ros-args" in args else (args[1:], [])
+    parser = argparse.ArgumentParser(prog="graph", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scenario", default="paper_steps")
+    parser.add_argument("--controller", default="fs_sosm")
+    parser.add_argument("--mode", default="lockstep", choices=("lockstep", "realtime"))
+    parser.add_argument("--exit-on-finish", action="store_true")
+    opts = parser.parse_args(ours)
+    return run_nodes(
+        lambda context: compose(context, opts.scenario, opts.controller, opts.mode,
+                                opts.exit_on_finish),
+        [args[0], *ros], name="graph",
+        errors=(SimulatorStartupError, ControllerStartupError, ConfigError, ValueError))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

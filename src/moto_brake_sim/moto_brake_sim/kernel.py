@@ -1,0 +1,245 @@
+"""The integration kernel: one fixed-step RK4 loop, generated per model variant.
+
+Why generated: the model must run >= 30x real time at 10 kHz in pure Python. A
+function call per RK4 stage, branches on the model options inside the derivative
+and tuple packing per step cost more than the physics. So the right-hand side is
+written *once* below (:func:`_rhs`, the equations of ``model.py``'s docstring) as a
+template, specialised for the options (load transfer, relaxation, drag) and inlined
+four times into a loop over physics steps. The same template also produces the
+output function used for the public state, so reported forces are the integrated ones.
+
+Every parameter is a closure constant; the loop touches only local floats.
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+# RK4's real-axis stability limit is 2.785; keep a margin for the stiffness estimate.
+RK4_STIFF_LIMIT = 2.0
+MAX_SUBSTEPS = 1000
+
+PARAM_NAMES = ("t1f", "t2f", "t3f", "t1r", "t2r", "t3r", "m", "g", "h", "lf", "lr",
+               "Wf", "Wr", "mg", "inv_m", "rf", "rr", "inv_Jf", "inv_Jr", "inv_sf",
+               "inv_sr", "kf", "cf", "kr", "cr", "inv_I", "kh", "cd", "v_eps", "v_stop",
+               "v_cut", "stiff", "tau", "inv_v_eps", "aff", "afr", "afx", "arf", "arr",
+               "arx")
+
+
+def _rhs(k: str, pitch: bool, relax: bool, drag: bool) -> list[str]:
+    """Right-hand side at stage ``k``: inputs ``v{k}, wf{k}, ...``, outputs ``dv{k}, ...``.
+
+    (24) Burckhardt with odd continuation; (25) or pitch-heave loads, clipped at 0;
+    (21) or relaxation; (20) wheels with the locked-wheel (static friction) rule.
+    """
+    L = [
+        f"iv = 1.0 / v{k} if v{k} > v_eps else inv_v_eps",
+        f"sf{k} = (v{k} - rf * wf{k}) * iv",
+        f"sr{k} = (v{k} - rr * wr{k}) * iv",
+        f"if sf{k} >= 0.0:",
+        f"    muf{k} = t1f * (1.0 - exp(-t2f * sf{k})) - t3f * sf{k}",
+        "else:",
+        f"    muf{k} = -(t1f * (1.0 - exp(t2f * sf{k})) + t3f * sf{k})",
+        f"if sr{k} >= 0.0:",
+        f"    mur{k} = t1r * (1.0 - exp(-t2r * sr{k})) - t3r * sr{k}",
+        "else:",
+        f"    mur{k} = -(t1r * (1.0 - exp(t2r * sr{k})) + t3r * sr{k})",
+    ]
+    if pitch:
+        L += [  # spring-damper forces from the suspension compressions df, dr
+            f"Fzf{k} = Wf + kf * df{k} + cf * dfd{k}",
+            f"Fzr{k} = Wr + kr * dr{k} + cr * drd{k}",
+            # the road pushes, never pulls: a negative load is a wheel in the air
+            f"if Fzf{k} < 0.0:", f"    Fzf{k} = 0.0",
+            f"if Fzr{k} < 0.0:", f"    Fzr{k} = 0.0",
+        ]
+        if not relax:
+            L += [f"Fxf{k} = Fzf{k} * muf{k}", f"Fxr{k} = Fzr{k} * mur{k}"]
+    elif relax:
+        L += [
+            f"dF = kh * (Fxf{k} + Fxr{k})",          # (25) with m a = -(Fx_f + Fx_r)
+            f"Fzf{k} = Wf + dF", f"Fzr{k} = Wr - dF",
+        ]
+    else:
+        L += [  # (25) with (21) is linear in Fz: solve the algebraic loop exactly
+            f"den = 1.0 - kh * (muf{k} - mur{k})",
+            f"Fzf{k} = (Wf + kh * mg * mur{k}) / den if den > 0.05 else mg",
+            f"Fzr{k} = mg - Fzf{k}",
+        ]
+    if not pitch:
+        L += [f"if Fzr{k} < 0.0:", f"    Fzf{k} = mg", f"    Fzr{k} = 0.0",
+              f"elif Fzf{k} < 0.0:", f"    Fzf{k} = 0.0", f"    Fzr{k} = mg"]
+        if not relax:
+            L += [f"Fxf{k} = Fzf{k} * muf{k}", f"Fxr{k} = Fzr{k} * mur{k}"]
+    D = f" + cd * v{k} * v{k}" if drag else ""
+    L += [
+        f"Fx{k} = Fxf{k} + Fxr{k}",
+        f"dv{k} = -(Fx{k}{D}) * inv_m",
+        # (20); a wheel at rest stays at rest while the brake can hold it
+        f"nf = rf * Fxf{k} - Tbf{k}",
+        f"if wf{k} <= 0.0 and nf < 0.0:",
+        f"    dwf{k} = 0.0", f"    Pf = Fxf{k} * v{k}",
+        "else:",
+        f"    dwf{k} = nf * inv_Jf", f"    Pf = Fxf{k} * (v{k} - rf * wf{k}) + Tbf{k} * wf{k}",
+        f"nr = rr * Fxr{k} - Tbr{k}",
+        f"if wr{k} <= 0.0 and nr < 0.0:",
+        f"    dwr{k} = 0.0", f"    Pr = Fxr{k} * v{k}",
+        "else:",
+        f"    dwr{k} = nr * inv_Jr", f"    Pr = Fxr{k} * (v{k} - rr * wr{k}) + Tbr{k} * wr{k}",
+        f"P{k} = Pf + Pr" + (f" + cd * v{k} * v{k} * v{k}" if drag else ""),
+    ]
+    if relax:
+        L += [f"dFxf{k} = v{k} * inv_sf * (Fzf{k} * muf{k} - Fxf{k})",
+              f"dFxr{k} = v{k} * inv_sr * (Fzr{k} * mur{k} - Fxr{k})"]
+    if pitch:
+        # heave z'' = g - (Fzf + Fzr)/m and pitch I th'' = (Fxf + Fxr) h - Fzf lf + Fzr lr,
+        # mapped to the compressions df = z + lf th, dr = z - lr th (coefficients in aXY)
+        L += [f"dfdd{k} = g + aff * Fzf{k} + afr * Fzr{k} + afx * Fx{k}",
+              f"drdd{k} = g + arf * Fzf{k} + arr * Fzr{k} + arx * Fx{k}"]
+    return L
+
+
+def _states(pitch: bool, relax: bool):
+    """(state, derivative-name) pairs integrated by RK4."""
+    s = [("v", "dv"), ("wf", "dwf"), ("wr", "dwr")]
+    if relax:
+        s += [("Fxf", "dFxf"), ("Fxr", "dFxr")]
+    if pitch:
+        s += [("df", "dfd"), ("dfd", "dfdd"), ("dr", "drd"), ("drd", "drdd")]
+    return s
+
+
+_STAGE1_INPUTS = ("v", "wf", "wr", "Fxf", "Fxr", "df", "dfd", "dr", "drd", "Tbf", "Tbr")
+
+
+def _stage1(line: str, pitch: bool, relax: bool) -> str:
+    """Stage-1 line reading the step's start state (``v1`` -> ``v``) instead of copies.
+
+    Without relaxation ``Fxf1`` is computed, not read, so it keeps its stage name.
+    """
+    import re
+    names = [n for n in _STAGE1_INPUTS if relax or n not in ("Fxf", "Fxr")]
+    return re.sub(r"\b(" + "|".join(names) + r")1\b", r"\1", line)
+
+
+def _indent(lines, n):
+    return [" " * n + ln for ln in lines]
+
+
+def _step_lines(pitch: bool, relax: bool, drag: bool) -> list[str]:
+    """One RK4 step of size ``hs`` with actuator factors ``eh, e1`` and commands ``af, ar``."""
+    S = _states(pitch, relax)
+    L = ["h2 = 0.5 * hs",
+
+         "Tbf2 = Tbf3 = af + (Tbf - af) * eh", "Tbr2 = Tbr3 = ar + (Tbr - ar) * eh",
+         "Tbf4 = af + (Tbf - af) * e1", "Tbr4 = ar + (Tbr - ar) * e1"]
+    # stage 1 reads the state itself: rename instead of copying
+    L += [_stage1(ln, pitch, relax) for ln in _rhs("1", pitch, relax, drag)]
+    for k, prev, hh in (("2", "1", "h2"), ("3", "2", "h2"), ("4", "3", "hs")):
+        for s, d in S:
+            # a state whose derivative is another state (z' = zd) reads that stage value
+            line = f"{s}{k} = {s} + {hh} * {d}{prev}"
+            L.append(_stage1(line, pitch, relax) if prev == "1" else line)
+        L += _rhs(k, pitch, relax, drag)
+    L.append("h6 = hs / 6.0")
+    L.append("x += h6 * (v + 2.0 * (v2 + v3) + v4)")
+    L.append("E += h6 * (P1 + 2.0 * (P2 + P3) + P4)")
+    # wheel angles only feed tone-ring sensors: the trapezoid rule is plenty
+    L.append("phf += h2 * wf")
+    L.append("phr += h2 * wr")
+    for s, d in S:
+        L.append(_stage1(f"{s} = {s} + h6 * ({d}1 + 2.0 * ({d}2 + {d}3) + {d}4)",
+                         pitch, relax))
+    L += ["phf += h2 * wf", "phr += h2 * wr"]
+    L += ["Tbf = Tbf4", "Tbr = Tbr4",
+          # the brake only opposes rotation: a wheel stops, it never turns backwards
+          "if wf < 0.0:", "    wf = 0.0",
+          "if wr < 0.0:", "    wr = 0.0",
+          "if v <= 0.0:",  # standstill: the tyres carry no force any more
+          "    v = wf = wr = 0.0"]
+    if relax:
+        L += ["    Fxf = Fxr = 0.0"]
+    L += ["if Fzr1 == 0.0:", "    lifted = True"]
+    return L
+
+
+def source(pitch: bool, relax: bool, drag: bool, delay: bool = False) -> str:
+    """Python source of ``make(params) -> (run, outputs)`` for one model variant."""
+    step = _step_lines(pitch, relax, drag)
+    L = ["def make(" + ", ".join(PARAM_NAMES) + "):",
+         "    exp = _exp",
+         "    def run(n, k0, hs, eh, e1, Tcf, Tcr, delay, y, Tb, flags, ev, x_switch):",
+         "        v, x, wf, wr, Fxf, Fxr, df, dfd, dr, drd, phf, phr, E = y",
+         "        Tbf, Tbr = Tb",
+         "        lockf, lockr, lift, stopped, cut = flags",
+         "        af = Tcf", "        ar = Tcr",
+         "        i = 0",
+         "        for i in range(1, n + 1):",
+         "            if delay is not None:",
+         "                delay.append((Tcf, Tcr))",
+         "                af, ar = delay.popleft()",
+         "            t_now = (k0 + i) * hs0",
+         "            lifted = False"]
+    if relax:
+        L += _indent(step, 12)
+    else:
+        # without relaxation the slip dynamics stiffen like 1/v: split the step if needed
+        L += ["            vd = v if v > v_eps else v_eps",
+              "            sub = 1",
+              "            if stiff * hs0 > RK4_STIFF_LIMIT * vd:",
+              "                sub = min(MAX_SUBSTEPS, int(stiff * hs0 / (RK4_STIFF_LIMIT * vd)) + 1)",
+              "                hs = hs0 / sub",
+              "                eh = _exp(-0.5 * hs / tau)",
+              "                e1 = _exp(-hs / tau)",
+              "            for _j in range(sub):"]
+        L += _indent(step, 16)
+        L += ["            hs = hs0", "            eh = eh0", "            e1 = e10"]
+    L += _indent([
+        "if lifted != lift:",
+        "    lift = lifted",
+        "    ev.append(_Event((k0 + i - 1) * hs0, 'lift_start' if lift else 'lift_end', None))",
+        "if (wf == 0.0) != lockf:",
+        "    lockf = not lockf",
+        "    ev.append(_Event((k0 + i) * hs0, 'lock_start' if lockf else 'lock_end', 'front'))",
+        "if (wr == 0.0) != lockr:",
+        "    lockr = not lockr",
+        "    ev.append(_Event((k0 + i) * hs0, 'lock_start' if lockr else 'lock_end', 'rear'))",
+        "if v <= v_cut and not cut:",
+        "    cut = True",
+        "    ev.append(_Event((k0 + i) * hs0, 'cutout', None))",
+        "if v <= v_stop and not stopped:",
+        "    stopped = True",
+        "    ev.append(_Event((k0 + i) * hs0, 'stop', None))",
+        "if x >= x_switch:",
+        "    break",
+    ], 12)
+    L += ["        return (i, [v, x, wf, wr, Fxf, Fxr, df, dfd, dr, drd, phf, phr, E], [Tbf, Tbr],",
+          "                [lockf, lockr, lift, stopped, cut])"]
+    # run() is entered with hs == hs0; keep the nominal step for time stamps
+    L[2] = "    def run(n, k0, hs0, eh0, e10, Tcf, Tcr, delay, y, Tb, flags, ev, x_switch):"
+    L.insert(3, "        hs = hs0; eh = eh0; e1 = e10")
+    out = ["    def outputs(y, Tb):",
+           "        v1, x1, wf1, wr1, Fxf1, Fxr1, df1, dfd1, dr1, drd1 = y[:10]",
+           "        Tbf1, Tbr1 = Tb"]
+    out += _indent(_rhs("1", pitch, relax, drag), 8)
+    out += ["        return (dv1, Fxf1, Fxr1, Fzf1, Fzr1, sf1, sr1, muf1, mur1)"]
+    L += out
+    L += ["    return run, outputs"]
+    return "\n".join(L) + "\n"
+
+
+@lru_cache(maxsize=None)
+def _maker(pitch: bool, relax: bool, drag: bool, delay: bool):
+    from .model import Event  # late: model imports this module
+    src = source(pitch, relax, drag, delay)
+    namespace = {"_exp": math.exp, "_Event": Event, "RK4_STIFF_LIMIT": RK4_STIFF_LIMIT,
+                 "MAX_SUBSTEPS": MAX_SUBSTEPS}
+    code = compile(src, f"<moto_brake_sim.kernel pitch={pitch} relax={relax} drag={drag} delay={delay}>",
+                   "exec")
+    exec(code, namespace)  # noqa: S102 - our own template, no external input
+    return namespace["make"]
+
+
+def build(params: dict, pitch: bool, relax: bool, drag: bool, delay: bool = False):
+    """``(run, outputs)`` for the given constants (a dict with every name in PARAM_NAMES)."""
+    return _maker(pitch, relax, drag, delay)(**{k: params[k] for k in PARAM_NAMES})

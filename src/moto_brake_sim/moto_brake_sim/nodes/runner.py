@@ -1,0 +1,86 @@
+"""Run nodes in one EventsExecutor with clean SIGINT/SIGTERM shutdown; shared by every node.
+
+Measured here: ``rclpy.experimental.EventsExecutor`` runs a callback in ~5 us against ~85 us
+for the SingleThreadedExecutor (MultiThreadedExecutor is pathologically slow on Jazzy), so
+every executable of ours spins one. Its ``spin()`` returns neither on SIGINT nor on context
+shutdown, so we spin in short ``spin_once`` slices and stop on our own signal handlers or
+when a node asks to (``node.request_exit(code)``). ``gc.freeze()`` after set-up moves the
+start-up objects out of the collector's reach, which removes the 10-40 ms GC pauses from
+the 1 kHz loop.
+"""
+from __future__ import annotations
+
+import gc
+import signal
+import sys
+from typing import Callable, Iterable
+
+from moto_brake_sim import ros_env
+
+
+class ExitRequest:
+    """Shared flag: a signal or a node asks the spin loop to stop with an exit code."""
+
+    def __init__(self) -> None:
+        self.code: int | None = None
+
+    def request(self, code: int = 0) -> None:
+        if self.code is None:
+            self.code = code
+
+
+def spin(executor, exit_request: ExitRequest, slice_s: float = 0.1) -> int:
+    while exit_request.code is None:
+        executor.spin_once(timeout_sec=slice_s)
+    return exit_request.code
+
+
+def run_nodes(factory: Callable, argv: list[str] | None = None,
+              errors: tuple[type[BaseException], ...] = (ValueError,),
+              name: str | None = None) -> int:
+    """Initialise rclpy, build nodes with ``factory(context)``, spin until asked to stop.
+
+    A node may have ``exit_request`` set to the loop's :class:`ExitRequest` (done here for
+    every node with an ``exit_request`` attribute of None). Errors of the given types
+    while building the nodes are start-up refusals: one line on stderr, exit status 2.
+    """
+    ros_env.prepare()
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.experimental import EventsExecutor
+    from rclpy.signals import SignalHandlerOptions
+
+    args = list(sys.argv if argv is None else argv)
+    prog = name or (args[0].rsplit("/", 1)[-1] if args else "node")
+    exit_request = ExitRequest()
+    previous = {sig: signal.signal(sig, lambda s, f: exit_request.request(0))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    context = Context()
+    rclpy.init(args=args, context=context, signal_handler_options=SignalHandlerOptions.NO)
+    nodes: Iterable = ()
+    executor = None
+    try:
+        try:
+            nodes = list(factory(context))
+        except errors as exc:
+            print(f"{prog}: {exc}", file=sys.stderr)
+            return 2
+        executor = EventsExecutor(context=context)
+        for node in nodes:
+            if hasattr(node, "exit_request"):
+                node.exit_request = exit_request
+            executor.add_node(node)
+        gc.collect()
+        gc.freeze()
+        return spin(executor, exit_request)
+    finally:
+        for node in nodes:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        if executor is not None:
+            executor.shutdown(timeout_sec=1.0)
+        context.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

@@ -1,0 +1,413 @@
+"""``simulator``: the motorcycle braking model as a ROS 2 node.
+
+Publishes (relative to the namespace, default ``/moto``), one message of each per sample k:
+  ``wheel_speeds`` (WheelSpeeds), ``vehicle_speed`` (VehicleSpeed),
+  ``vehicle_state`` (VehicleState, ground truth), ``slip_setpoint/front|rear``
+  (SlipSetpoint, unless ``publish_setpoints`` is false), ``/clock``;
+  ``status`` (SimulatorStatus, 10 Hz and at the end; TRANSIENT_LOCAL).
+Subscribes: ``brake_torque/front|rear`` (BrakeTorqueCommand).
+Services: ``~/start``, ``~/reset`` (std_srvs/Trigger).
+
+Modes
+- ``lockstep``: sample k is published, and the model advances one control period only
+  when every expected controller (``controllers``) has answered sample k. Deterministic,
+  as fast as the graph allows, and bit-identical to the offline loop
+  (:mod:`moto_brake_eval.closed_loop`). A controller that does not answer within
+  ``answer_timeout`` wall seconds: its last command is held, the miss is counted and
+  reported, and after ``max_misses`` misses in a row the run fails with a clear error.
+- ``realtime``: a wall-clock timer at the control rate advances the model with the latest
+  command of each wheel; tick jitter, command latency and missed ticks are measured and
+  published in ``status``.
+
+The model, sensors and scenario are :class:`moto_brake_sim.simulation.Simulation`; this node
+only moves its samples and commands through ROS.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+from builtin_interfaces.msg import Time
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock as ClockMsg
+from std_srvs.srv import Trigger
+
+from moto_brake_msgs.msg import (BrakeTorqueCommand, SimulatorStatus, SlipSetpoint,
+                                 VehicleSpeed, VehicleState, WheelSpeeds)
+from moto_brake_sim.nodes.qos import control_qos, status_qos
+from moto_brake_sim.nodes.runner import run_nodes
+from moto_brake_sim.timing import Window
+
+WHEELS = ("front", "rear")
+MODES = ("lockstep", "realtime")
+
+
+class StartupError(RuntimeError):
+    """The node cannot start with its parameters; the message says why."""
+
+
+def _stamp(t: float) -> Time:
+    ns = int(round(t * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+class SimulatorNode(Node):
+    def __init__(self, **kwargs):
+        kwargs.setdefault("namespace", "/moto")
+        super().__init__("simulator", **kwargs)
+        p = self._param
+        self.scenario_name = p("scenario", "paper_steps", "scenario name (config/scenarios) or "
+                               "YAML path", read_only=True)
+        self.mode = p("mode", "lockstep", "lockstep | realtime", read_only=True)
+        if self.mode not in MODES:
+            raise StartupError(f"parameter mode = {self.mode!r} must be one of {MODES}")
+        vehicle_file = p("vehicle_config", "", "vehicle YAML path; empty = default",
+                         read_only=True)
+        roads_file = p("roads_config", "", "roads YAML path; empty = default", read_only=True)
+        self.controllers = list(p("controllers", list(WHEELS), "wheels whose commands are "
+                                  "expected (lockstep waits for them)", read_only=True))
+        bad = [w for w in self.controllers if w not in WHEELS]
+        if bad or len(set(self.controllers)) != len(self.controllers):
+            raise StartupError(f"parameter controllers = {self.controllers} must list distinct "
+                               f"wheels of {WHEELS}")
+        self.publish_setpoints = p("publish_setpoints", True, "publish the scenario's slip "
+                                   "set-points (false: somebody else does)")
+        self.answer_timeout = p("answer_timeout", 2.0, "lockstep: wall seconds to wait for an "
+                                "answer before the last command is held")
+        self.max_misses = p("max_misses", 25, "lockstep: misses in a row of one controller "
+                            "that fail the run; 0 = never fail")
+        self.autostart = p("autostart", True, "start once the controllers are discovered "
+                           "(false: wait for ~/start)")
+        self.extra_subscribers = p("extra_subscribers", 0, "autostart also waits for this "
+                                   "many extra subscribers of every sample topic (e.g. a "
+                                   "recorder)")
+        self.exit_on_finish = p("exit_on_finish", False, "exit (status 0, or 1 on failure) "
+                                "when the run ends")
+        self.publish_clock = p("publish_clock", True, "publish /clock (sim time)")
+        for name, value in (("answer_timeout", self.answer_timeout),
+                            ("max_misses", self.max_misses),
+                            ("extra_subscribers", self.extra_subscribers)):
+            if value < 0:
+                raise StartupError(f"parameter {name} = {value} must be >= 0")
+
+        from moto_brake_sim.params import load_roads, load_vehicle
+        from moto_brake_sim.scenario import load_scenario
+
+        self.vehicle = load_vehicle(vehicle_file or None)
+        self.roads = load_roads(roads_file or None)
+        self.scenario = load_scenario(self.scenario_name, roads=self.roads)
+        self.dt = self.scenario.dt
+
+        qos = control_qos()
+        self.wheel_pub = self.create_publisher(WheelSpeeds, "wheel_speeds", qos)
+        self.speed_pub = self.create_publisher(VehicleSpeed, "vehicle_speed", qos)
+        self.truth_pub = self.create_publisher(VehicleState, "vehicle_state", qos)
+        self.setpoint_pubs = [self.create_publisher(SlipSetpoint, f"slip_setpoint/{w}", qos)
+                              for w in WHEELS]
+        self.clock_pub = self.create_publisher(ClockMsg, "/clock", qos)
+        self.status_pub = self.create_publisher(SimulatorStatus, "status", status_qos())
+        self.command_subs = [
+            self.create_subscription(BrakeTorqueCommand, f"brake_torque/{w}",
+                                     lambda m, i=i: self._on_command(i, m), qos)
+            for i, w in enumerate(WHEELS)]
+        self.create_service(Trigger, "~/start", self._on_start)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+
+        self._expected = [w in self.controllers for w in WHEELS]
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.exit_request = None  # set by the runner
+        self._msgs = (WheelSpeeds(), VehicleSpeed(), VehicleState(),
+                      [SlipSetpoint(wheel=i) for i in range(2)], ClockMsg())
+        self._reset_run()
+        self.create_timer(0.1, self._publish_status, clock=self._steady)
+        self.create_timer(self.answer_timeout / 4 if self.answer_timeout > 0 else 0.05,
+                          self._check_progress, clock=self._steady)
+        self._tick_timer = None
+        self.get_logger().info(
+            f"scenario {self.scenario.name!r}, {self.mode}, dt = {self.dt:g} s, controllers "
+            f"{self.controllers or 'none (open loop)'}")
+
+    # ------------------------------------------------------------------ parameters
+    def _param(self, name, default, text, read_only=False):
+        return self.declare_parameter(
+            name, default, ParameterDescriptor(description=text, read_only=read_only)).value
+
+    # ------------------------------------------------------------------ run control
+    def _reset_run(self) -> None:
+        from moto_brake_sim.simulation import Simulation
+
+        self.sim = Simulation(self.scenario, vehicle=self.vehicle, roads=self.roads)
+        self.state = SimulatorStatus.STATE_WAITING
+        self.message = ""
+        self.commands = [0.0, 0.0]
+        self.answered = [False, False]
+        self.misses = [0, 0]
+        self.misses_in_row = [0, 0]
+        self.last_command_sample = [-1, -1]
+        self.missed_ticks = 0
+        self.jitter = Window()
+        self.latency = Window()
+        self._sent_at: dict[int, float] = {}
+        self._started_wall = None
+        self._published_at = 0.0
+
+    def _on_start(self, request, response):
+        response.success, response.message = self.start()
+        return response
+
+    def _on_reset(self, request, response):
+        if self._tick_timer is not None:
+            self.destroy_timer(self._tick_timer)
+            self._tick_timer = None
+        self._reset_run()
+        response.success, response.message = True, "reset: waiting for ~/start or autostart"
+        return response
+
+    def start(self) -> tuple[bool, str]:
+        if self.state != SimulatorStatus.STATE_WAITING:
+            return False, f"cannot start: the run is {self._state_name()}"
+        self.state = SimulatorStatus.STATE_RUNNING
+        self._started_wall = time.monotonic()
+        self.get_logger().info("run started")
+        if self.mode == "realtime":
+            self._publish_sample()
+            self._tick_timer = self.create_timer(self.dt, self._on_tick, clock=self._steady)
+        else:
+            self._publish_sample()
+        return True, "started"
+
+    def graph_ready(self) -> bool:
+        """Every expected controller and extra subscriber is matched (autostart)."""
+        n = sum(self._expected) + self.extra_subscribers
+        if self.wheel_pub.get_subscription_count() < n or \
+                self.speed_pub.get_subscription_count() < n:
+            return False
+        if self.truth_pub.get_subscription_count() < self.extra_subscribers:
+            return False
+        for i, expected in enumerate(self._expected):
+            if expected and self.command_subs[i].get_publisher_count() < 1:
+                return False
+            if expected and self.publish_setpoints and \
+                    self.setpoint_pubs[i].get_subscription_count() < 1 + self.extra_subscribers:
+                return False
+        return True
+
+    # ------------------------------------------------------------------ samples
+    def _publish_sample(self) -> None:
+        sample = self.sim.sample()
+        k = sample.k
+        stamp = _stamp(sample.t)
+        ws, vs, truth, setpoints, clock = self._msgs
+        if self.publish_clock:
+            clock.clock = stamp
+            self.clock_pub.publish(clock)
+        if self.publish_setpoints:
+            for i, value in enumerate((sample.setpoint_f, sample.setpoint_r)):
+                msg = setpoints[i]
+                msg.header.stamp = stamp
+                msg.sample = k
+                msg.slip = value
+                self.setpoint_pubs[i].publish(msg)
+        self._fill_truth(truth, stamp, k)
+        self.truth_pub.publish(truth)
+        vs.header.stamp = stamp
+        vs.sample = k
+        vs.speed = sample.v
+        vs.valid = sample.valid_v
+        self.speed_pub.publish(vs)
+        ws.header.stamp = stamp
+        ws.sample = k
+        ws.front = sample.w_f
+        ws.rear = sample.w_r
+        ws.front_valid = sample.valid_f
+        ws.rear_valid = sample.valid_r
+        self.answered = [not e for e in self._expected]
+        now = time.monotonic()
+        self._published_at = now
+        self._sent_at[k] = now
+        if len(self._sent_at) > 2000:
+            for old in [j for j in self._sent_at if j < k - 1000]:
+                del self._sent_at[old]
+        self.wheel_pub.publish(ws)  # last: the wheel speeds complete a controller's input
+
+    def _fill_truth(self, msg: VehicleState, stamp: Time, k: int) -> None:
+        s = self.sim.state
+        msg.header.stamp = stamp
+        msg.sample = k
+        msg.speed = s.v
+        msg.distance = s.x
+        msg.acceleration = s.a
+        msg.wheel_speed_front = s.w_f
+        msg.wheel_speed_rear = s.w_r
+        msg.slip_front = s.slip_f
+        msg.slip_rear = s.slip_r
+        msg.force_x_front = s.Fx_f
+        msg.force_x_rear = s.Fx_r
+        msg.force_z_front = s.Fz_f
+        msg.force_z_rear = s.Fz_r
+        msg.torque_front = s.Tb_f
+        msg.torque_rear = s.Tb_r
+        msg.torque_command_front = s.T_cmd_f
+        msg.torque_command_rear = s.T_cmd_r
+        msg.pitch = s.pitch
+        msg.pitch_rate = s.pitch_rate
+        road = self.sim.road_front
+        msg.mu_peak = road.peak_mu
+        msg.road = road.name
+        msg.front_locked = s.locked_f
+        msg.rear_locked = s.locked_r
+        msg.rear_lift = s.rear_lift
+        msg.stopped = s.stopped
+
+    def _open_loop_torques(self) -> tuple[float, float]:
+        return self.sim.open_loop_torque()
+
+    def _torques(self) -> tuple[float, float]:
+        open_f, open_r = self._open_loop_torques()
+        return (self.commands[0] if self._expected[0] else open_f,
+                self.commands[1] if self._expected[1] else open_r)
+
+    def _advance(self) -> bool:
+        """Advance one control period; False when the run ended."""
+        try:
+            self.sim.advance(*self._torques())
+        except Exception as exc:  # the model refuses an invalid state: report, don't die
+            self._finish(SimulatorStatus.STATE_FAILED, f"model failed: {exc}")
+            return False
+        if self.sim.done:
+            self._finish(SimulatorStatus.STATE_FINISHED, self.sim.done_reason)
+            return False
+        return True
+
+    def _on_command(self, wheel: int, msg: BrakeTorqueCommand) -> None:
+        if self.state != SimulatorStatus.STATE_RUNNING or not self._expected[wheel]:
+            return
+        k = self.sim.k
+        if self.mode == "realtime":
+            self.commands[wheel] = msg.torque
+            self.last_command_sample[wheel] = max(self.last_command_sample[wheel], msg.sample)
+            sent = self._sent_at.get(msg.sample)
+            if sent is not None:
+                self.latency.add(time.monotonic() - sent)
+            return
+        if msg.sample != k or self.answered[wheel]:
+            return  # an answer to an earlier sample that timed out: already handled
+        self.commands[wheel] = msg.torque
+        self.answered[wheel] = True
+        self.misses_in_row[wheel] = 0
+        self.latency.add(time.monotonic() - self._published_at)
+        if all(self.answered) and self._advance():
+            self._publish_sample()
+
+    def _check_progress(self) -> None:
+        if self.state == SimulatorStatus.STATE_WAITING:
+            if self.autostart and self.graph_ready():
+                self.start()
+            return
+        if self.state != SimulatorStatus.STATE_RUNNING or self.mode != "lockstep":
+            return
+        if not self._expected[0] and not self._expected[1]:
+            # open loop: nobody to wait for; run in slices so services stay responsive
+            for _ in range(200):
+                if not self._advance():
+                    return
+                self._publish_sample()
+            return
+        if time.monotonic() - self._published_at < self.answer_timeout:
+            return
+        for i in range(2):
+            if not self.answered[i]:
+                self.misses[i] += 1
+                self.misses_in_row[i] += 1
+                self.get_logger().warning(
+                    f"{WHEELS[i]} controller did not answer sample {self.sim.k} within "
+                    f"{self.answer_timeout:g} s: holding {self.commands[i]:.1f} N m "
+                    f"({self.misses[i]} misses)")
+                if self.max_misses and self.misses_in_row[i] >= self.max_misses:
+                    self._finish(SimulatorStatus.STATE_FAILED,
+                                 f"{WHEELS[i]} controller missed {self.misses_in_row[i]} "
+                                 f"samples in a row (max_misses = {self.max_misses})")
+                    return
+        if self._advance():
+            self._publish_sample()
+
+    def _on_tick(self) -> None:
+        if self.state != SimulatorStatus.STATE_RUNNING:
+            return
+        now = time.monotonic()
+        due = int((now - self._started_wall) / self.dt)  # periods that should have passed
+        behind = due - self.sim.k
+        if behind <= 0:
+            return
+        self.jitter.add(now - (self._started_wall + due * self.dt))
+        if behind > 1:
+            self.missed_ticks += behind - 1
+        for i in range(2):
+            # a wheel whose latest command answers an older sample missed this tick
+            if self._expected[i] and self.last_command_sample[i] < self.sim.k:
+                self.misses[i] += 1
+        for _ in range(behind):
+            if not self._advance():
+                return
+        self._publish_sample()
+
+    # ------------------------------------------------------------------ status
+    def _state_name(self) -> str:
+        return ("waiting", "running", "finished", "failed")[self.state]
+
+    def _finish(self, state: int, message: str) -> None:
+        self.state = state
+        self.message = message
+        if self._tick_timer is not None:
+            self.destroy_timer(self._tick_timer)
+            self._tick_timer = None
+        log = self.get_logger().error if state == SimulatorStatus.STATE_FAILED \
+            else self.get_logger().info
+        log(f"run {self._state_name()} at t = {self.sim.t:.3f} s (sample {self.sim.k}): "
+            f"{message}")
+        self._publish_status()
+        if self.exit_on_finish and self.exit_request is not None:
+            code = 1 if state == SimulatorStatus.STATE_FAILED else 0
+            # Let reliable subscribers (a recorder) drain the last samples before we go.
+            self.create_timer(0.5, lambda: self.exit_request.request(code), clock=self._steady)
+
+    def status(self) -> SimulatorStatus:
+        st = SimulatorStatus()
+        st.header.stamp = _stamp(self.sim.t)
+        st.mode = SimulatorStatus.MODE_LOCKSTEP if self.mode == "lockstep" \
+            else SimulatorStatus.MODE_REALTIME
+        st.state = self.state
+        st.scenario = self.scenario.name
+        st.sample = self.sim.k
+        st.sim_time = self.sim.t
+        if self._started_wall is not None:
+            wall = time.monotonic() - self._started_wall
+            st.realtime_factor = self.sim.t / wall if wall > 0 else 0.0
+        st.missed_front, st.missed_rear = self.misses
+        st.missed_ticks = self.missed_ticks
+        st.tick_jitter_p50 = self.jitter.percentile(50)
+        st.tick_jitter_p99 = self.jitter.percentile(99)
+        st.latency_p50 = self.latency.percentile(50)
+        st.latency_p99 = self.latency.percentile(99)
+        st.message = self.message
+        return st
+
+    def _publish_status(self) -> None:
+        self.status_pub.publish(self.status())
+
+
+def create_node(**kwargs) -> SimulatorNode:
+    return SimulatorNode(**kwargs)
+
+
+def main(argv: list[str] | None = None) -> int:
+    from moto_brake_sim.errors import ConfigError
+
+    return run_nodes(lambda context: [create_node(context=context)], argv,
+                     errors=(StartupError, ConfigError, ValueError))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

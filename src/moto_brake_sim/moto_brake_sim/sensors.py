@@ -1,0 +1,192 @@
+"""Measured signals from the true state: wheel speeds and vehicle speed.
+
+Processing order per sample ``k`` (period ``dt``), each stage off by default:
+
+1. tone ring (wheels): a ring of ``N`` teeth; the sensor counts the teeth that passed
+   in the last ``window`` samples, ``w_meas = (c_k - c_{k-W}) (2 pi / N) / (W dt)`` with
+   ``c_k = floor(phi_k N / (2 pi))``. The error against the mean speed over the window is
+   below one tooth per window, ``2 pi / (N W dt)``: coarse at 1 kHz (48 teeth, W = 1:
+   131 rad/s), which is why real ABS units time the edges instead - use a longer window
+   to study that trade-off. Until W samples exist the window is what is available; at
+   k = 0 the true speed is reported.
+2. Gaussian noise, ``random.Random(seed)``, drawn in the order w_f, w_r, v for the
+   signals whose standard deviation is non-zero (so runs are reproducible).
+3. pure delay of a whole number of samples per signal (the first sample is repeated
+   until the delay line is full).
+4. dropout windows ``[t_from, t_to)``: the signal is flagged invalid and its last
+   value before the window is held.
+5. NaN windows: the value is NaN but still flagged valid - a corrupt, unflagged
+   reading for fault tests.
+
+With everything off the measurement is the true value itself (same float).
+"""
+from __future__ import annotations
+
+import math
+import random
+from collections import deque
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+from . import yamlio
+from .errors import ConfigError
+
+SIGNALS = ("w_f", "w_r", "v")
+TWO_PI = 2.0 * math.pi
+
+
+class Measurement(NamedTuple):
+    w_f: float
+    w_r: float
+    v: float
+    valid_f: bool
+    valid_r: bool
+    valid_v: bool
+
+
+@dataclass(frozen=True)
+class Window:
+    """A time window ``[t_from, t_to)`` on one signal (``w_f``, ``w_r`` or ``v``)."""
+
+    signal: str
+    t_from: float
+    t_to: float
+
+    def __contains__(self, t: float) -> bool:
+        return self.t_from <= t < self.t_to
+
+
+@dataclass(frozen=True)
+class SensorConfig:
+    """Sensor options; the defaults give ideal sensors."""
+
+    seed: int = 0
+    noise: dict = field(default_factory=lambda: {s: 0.0 for s in SIGNALS})
+    teeth_f: int = 0                 # 0 = no tone ring (ideal wheel speed)
+    teeth_r: int = 0
+    window: int = 1                  # tone-ring counting window [samples]
+    delay: dict = field(default_factory=lambda: {s: 0 for s in SIGNALS})
+    dropouts: tuple = ()
+    nan_windows: tuple = ()
+
+    @classmethod
+    def from_mapping(cls, data: Any, file: Any = "<sensors>", prefix: str = "sensors"):
+        """Parse the ``sensors:`` block of a scenario (see ``docs/model.md``)."""
+        if data is None:
+            return cls()
+        yamlio.check_keys(data, ["seed", "noise", "tone_ring", "delay", "dropout", "nan"],
+                          file, prefix)
+        kw: dict[str, Any] = {}
+        if "seed" in data:
+            kw["seed"] = yamlio.integer(data["seed"], file, prefix + ".seed", lo=0)
+        if "noise" in data:
+            sec = yamlio.check_keys(data["noise"], SIGNALS, file, prefix + ".noise")
+            kw["noise"] = {s: yamlio.number(sec.get(s, 0.0), file, f"{prefix}.noise.{s}",
+                                            lo=0.0, hi=1.0e3) for s in SIGNALS}
+        if "tone_ring" in data:
+            sec = yamlio.check_keys(data["tone_ring"], ["teeth_f", "teeth_r", "window"], file,
+                                    prefix + ".tone_ring")
+            for key in ("teeth_f", "teeth_r"):
+                if key in sec:
+                    kw[key] = yamlio.integer(sec[key], file, f"{prefix}.tone_ring.{key}",
+                                             lo=0, hi=10000)
+            if "window" in sec:
+                kw["window"] = yamlio.integer(sec["window"], file, prefix + ".tone_ring.window",
+                                              lo=1, hi=100000)
+        if "delay" in data:
+            sec = yamlio.check_keys(data["delay"], SIGNALS, file, prefix + ".delay")
+            kw["delay"] = {s: yamlio.integer(sec.get(s, 0), file, f"{prefix}.delay.{s}",
+                                             lo=0, hi=100000) for s in SIGNALS}
+        for key, attr in (("dropout", "dropouts"), ("nan", "nan_windows")):
+            if key in data:
+                kw[attr] = _windows(data[key], file, f"{prefix}.{key}")
+        return cls(**kw)
+
+    @property
+    def ideal(self) -> bool:
+        return (not any(self.noise.values()) and not self.teeth_f and not self.teeth_r
+                and not any(self.delay.values()) and not self.dropouts
+                and not self.nan_windows)
+
+
+def _windows(items: Any, file: Any, prefix: str) -> tuple:
+    if not isinstance(items, list):
+        raise ConfigError(file, prefix, items, "must be a list of {signal, from, to}")
+    out = []
+    for i, item in enumerate(items):
+        fld = f"{prefix}[{i}]"
+        yamlio.check_keys(item, ["signal", "from", "to"], file, fld,
+                          required=["signal", "from", "to"])
+        sig = yamlio.string(item["signal"], file, fld + ".signal", (*SIGNALS, "all"))
+        t0 = yamlio.number(item["from"], file, fld + ".from", lo=0.0)
+        t1 = yamlio.number(item["to"], file, fld + ".to", lo=0.0)
+        if not t1 > t0:
+            raise ConfigError(file, fld + ".to", item["to"], "must be later than 'from'")
+        for s in (SIGNALS if sig == "all" else (sig,)):
+            out.append(Window(s, t0, t1))
+    return tuple(out)
+
+
+class SensorModel:
+    """Turns true states into :class:`Measurement`; call :meth:`measure` once per sample."""
+
+    def __init__(self, config: SensorConfig | None = None, seed: int | None = None,
+                 dt: float = 1e-3):
+        self.config = config or SensorConfig()
+        self.dt = float(dt)
+        self.seed = self.config.seed if seed is None else int(seed)
+        self.reset()
+
+    def reset(self) -> None:
+        cfg = self.config
+        self._rng = random.Random(self.seed)
+        self._k = 0
+        self._ideal = cfg.ideal
+        win = cfg.window
+        self._counts = {s: deque(maxlen=win + 1) for s in ("w_f", "w_r")}
+        self._delay = {s: deque(maxlen=cfg.delay[s] + 1) for s in SIGNALS}
+        self._held = {}
+
+    def _ring(self, signal: str, teeth: int, phi: float, w_true: float) -> float:
+        counts = self._counts[signal]
+        counts.append(math.floor(phi * teeth / TWO_PI))
+        if len(counts) < 2:
+            return w_true
+        samples = len(counts) - 1
+        return (counts[-1] - counts[0]) * (TWO_PI / teeth) / (samples * self.dt)
+
+    def measure(self, state, t: float | None = None) -> Measurement:
+        """Measurement of ``state`` (anything with ``w_f, w_r, v, phi_f, phi_r, t``)."""
+        if self._ideal:
+            self._k += 1
+            return Measurement(state.w_f, state.w_r, state.v, True, True, True)
+        cfg = self.config
+        t = state.t if t is None else t
+        vals = {"w_f": state.w_f, "w_r": state.w_r, "v": state.v}
+        if cfg.teeth_f:
+            vals["w_f"] = self._ring("w_f", cfg.teeth_f, state.phi_f, state.w_f)
+        if cfg.teeth_r:
+            vals["w_r"] = self._ring("w_r", cfg.teeth_r, state.phi_r, state.w_r)
+        for s in SIGNALS:
+            std = cfg.noise[s]
+            if std:
+                vals[s] = vals[s] + self._rng.gauss(0.0, std)
+        out = {}
+        valid = {}
+        for s in SIGNALS:
+            line = self._delay[s]
+            line.append(vals[s])
+            value = line[0]  # oldest: exactly `delay` samples ago once full
+            ok = True
+            if any(t in w for w in cfg.dropouts if w.signal == s):
+                ok = False
+                value = self._held.get(s, value)
+            else:
+                self._held[s] = value
+            if any(t in w for w in cfg.nan_windows if w.signal == s):
+                value = math.nan
+            out[s] = value
+            valid[s] = ok
+        self._k += 1
+        return Measurement(out["w_f"], out["w_r"], out["v"], valid["w_f"], valid["w_r"],
+                           valid["v"])

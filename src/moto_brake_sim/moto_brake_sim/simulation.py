@@ -1,0 +1,117 @@
+"""Model + sensors + scenario behind the sample protocol of ``docs/ARCHITECTURE.md``.
+
+Per control period ``k`` (``t_k = k dt``):
+
+1. :meth:`Simulation.sample` - the :class:`SensorSample` of state x_k (idempotent: a
+   second call for the same k returns the same object, so noise is drawn once);
+2. the controllers map it to torque commands;
+3. :meth:`Simulation.advance` holds them over ``[t_k, t_k + dt)`` and returns x_{k+1}.
+
+Everything is deterministic (seeded noise, integer step counts, no wall clock), so a
+lockstep ROS run and an offline loop give the same floats.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+from .model import MotorcycleModel, VehicleState
+from .params import BurckhardtRoad, VehicleParams, load_vehicle
+from .scenario import Scenario, load_scenario
+from .sensors import SensorModel
+
+
+class SensorSample(NamedTuple):
+    k: int
+    t: float
+    w_f: float
+    w_r: float
+    v: float
+    valid_f: bool
+    valid_r: bool
+    valid_v: bool
+    setpoint_f: float
+    setpoint_r: float
+
+
+class Simulation:
+    """One run of a scenario. ``done`` once the vehicle stopped or ``t >= t_max``."""
+
+    def __init__(self, scenario: Scenario | str, vehicle: VehicleParams | None = None,
+                 roads: dict[str, BurckhardtRoad] | None = None):
+        if not isinstance(scenario, Scenario):
+            scenario = load_scenario(scenario, roads)
+        elif roads is not None:
+            scenario = scenario.with_roads(roads)
+        self.scenario = scenario
+        self.vehicle = vehicle if vehicle is not None else load_vehicle()
+        self.dt = scenario.dt
+        self.model = MotorcycleModel(self.vehicle, scenario.road_profile,
+                                     physics_dt=scenario.physics_dt,
+                                     load_transfer=scenario.load_transfer,
+                                     relaxation=scenario.relaxation, drag=scenario.drag,
+                                     v_stop=scenario.v_stop,
+                                     cutout_speed=scenario.cutout_speed)
+        self.sensors = SensorModel(scenario.sensors, dt=scenario.dt)
+        self.reset()
+
+    def reset(self) -> None:
+        self.model.reset(self.scenario.v0)
+        self.sensors.reset()
+        self.k = 0
+        self._sample: SensorSample | None = None
+        # t_max counted in whole periods so `done` never depends on float accumulation
+        self._k_max = int(round(self.scenario.t_max / self.dt))
+
+    @property
+    def t(self) -> float:
+        return self.k * self.dt
+
+    @property
+    def state(self) -> VehicleState:
+        return self.model.state
+
+    @property
+    def events(self):
+        return self.model.events
+
+    @property
+    def done(self) -> bool:
+        return self.model.stopped or self.k >= self._k_max
+
+    def sample(self) -> SensorSample:
+        """Measured signals of the current state and the set-points at ``t_k``."""
+        s = self._sample
+        if s is not None and s.k == self.k:
+            return s
+        t = self.t
+        m = self.sensors.measure(self.model.state, t)
+        scen = self.scenario
+        s = SensorSample(self.k, t, m.w_f, m.w_r, m.v, m.valid_f, m.valid_r, m.valid_v,
+                         scen.setpoint_f(t), scen.setpoint_r(t))
+        self._sample = s
+        return s
+
+    def advance(self, T_f: float, T_r: float) -> VehicleState:
+        """Hold the torque commands for one control period; returns x_{k+1}."""
+        if self.done:
+            raise RuntimeError(f"scenario {self.scenario.name!r} is done at t = {self.t:.4f} s "
+                               f"(stopped={self.model.stopped})")
+        if self._sample is None or self._sample.k != self.k:
+            self.sample()  # keep the sensor stream complete even if the caller skipped it
+        state = self.model.advance(T_f, T_r, self.dt)
+        self.k += 1
+        return state
+
+    def open_loop_command(self) -> tuple[float, float]:
+        """The scenario's open-loop torques at ``t_k`` (0 where it has none)."""
+        scen, t = self.scenario, self.t
+        return (scen.torque_f(t) if scen.torque_f is not None else 0.0,
+                scen.torque_r(t) if scen.torque_r is not None else 0.0)
+
+    def run_open_loop(self) -> list[VehicleState]:
+        """Run to the end with the scenario's torque profile; the states x_0 ... x_N."""
+        states = [self.state]
+        while not self.done:
+            self.sample()
+            states.append(self.advance(*self.open_loop_command()))
+        return states
