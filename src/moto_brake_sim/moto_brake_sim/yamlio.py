@@ -83,22 +83,22 @@ def number(value: Any, file: Any, field: str, *, lo: float | None = None,
     if not math.isfinite(x):
         raise ConfigError(file, field, value, "must be finite")
     if lo is not None and (x < lo or (lo_open and x == lo)):
-        raise ConfigError(file, field, value, _range_rule(lo, hi, lo_open, hi_open))
+        raise ConfigError(file, field, value, _range_rule(lo, hi, lo_open, hi_open, low=True))
     if hi is not None and (x > hi or (hi_open and x == hi)):
         raise ConfigError(file, field, value, _range_rule(lo, hi, lo_open, hi_open))
     return x
 
 
-def _range_rule(lo, hi, lo_open, hi_open) -> str:
-    if lo == 0.0 and lo_open and hi is None:
-        return "must be positive (> 0)"
-    if lo == 0.0 and not lo_open and hi is None:
-        return "must be non-negative (>= 0)"
+def _range_rule(lo, hi, lo_open, hi_open, low: bool = False) -> str:
     left = "(" if lo_open else "["
     right = ")" if hi_open else "]"
     lo_s = "-inf" if lo is None else f"{lo:g}"
     hi_s = "inf" if hi is None else f"{hi:g}"
-    return f"must be within {left}{lo_s}, {hi_s}{right}"
+    rng = f"within {left}{lo_s}, {hi_s}{right}"
+    if low and lo == 0:
+        return ("must be positive (> 0)" if lo_open else "must be non-negative (>= 0)") + \
+            ("" if hi is None else f", {rng}")
+    return f"must be {rng}"
 
 
 def integer(value: Any, file: Any, field: str, *, lo: int | None = None,
@@ -107,7 +107,7 @@ def integer(value: Any, file: Any, field: str, *, lo: int | None = None,
         raise ConfigError(file, field, value, "must be an integer")
     if (lo is not None and value < lo) or (hi is not None and value > hi):
         raise ConfigError(file, field, value,
-                          _range_rule(lo, hi, False, False).replace(".0", ""))
+                          _range_rule(lo, hi, False, False, low=value < (lo or 0)))
     return value
 
 

@@ -8,8 +8,10 @@ definitions) becomes a :class:`BagError` with a one-line message that says what 
 
 Public API::
 
-    read_messages(bag, topics=None) -> Iterator[BagMessage(topic, msgtype, timestamp_ns, message)]
-    read_raw(bag, topics=None)      -> Iterator[RawMessage(topic, msgtype, timestamp_ns, data, qos)]
+    read_messages(bag, topics=None, start_ns=None)
+        -> Iterator[BagMessage(topic, msgtype, timestamp_ns, message)]
+    read_raw(bag, topics=None, start_ns=None)
+        -> Iterator[RawMessage(topic, msgtype, timestamp_ns, data, qos)]
     bag_info(bag)                   -> BagInfo (files, times, per-topic counts; no decoding)
 """
 from __future__ import annotations
@@ -126,6 +128,8 @@ def _check_mcap_file(file: Path, bag: Path) -> None:
 
 
 def _one_line(exc: BaseException) -> str:
+    if isinstance(exc, KeyError):
+        return f"missing key {exc}"
     text = " ".join(str(exc).split())
     return text if len(text) < 300 else text[:297] + "..."
 
@@ -169,14 +173,14 @@ def _select(reader, topics: Iterable[str] | None, bag: Path, need_definitions: b
     return conns
 
 
-def read_messages(bag: Path | str, topics: Iterable[str] | None = None
-                  ) -> Iterator[BagMessage]:
-    """Decoded messages of ``topics`` (default: all) in time-stamp order."""
+def read_messages(bag: Path | str, topics: Iterable[str] | None = None,
+                  start_ns: int | None = None) -> Iterator[BagMessage]:
+    """Decoded messages of ``topics`` (default: all) in time-stamp order, from ``start_ns``."""
     from rosbags.highlevel import AnyReaderError
 
     with _any_reader(bag) as reader:
         conns = _select(reader, topics, Path(bag), need_definitions=True)
-        for conn, timestamp, raw in reader.messages(connections=conns):
+        for conn, timestamp, raw in reader.messages(connections=conns, start=start_ns):
             try:
                 message = reader.deserialize(raw, conn.msgtype)
             except AnyReaderError as exc:
@@ -185,11 +189,12 @@ def read_messages(bag: Path | str, topics: Iterable[str] | None = None
             yield BagMessage(conn.topic, conn.msgtype, timestamp, message)
 
 
-def read_raw(bag: Path | str, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
-    """Messages of ``topics`` (default: all) as stored (CDR bytes), in time-stamp order."""
+def read_raw(bag: Path | str, topics: Iterable[str] | None = None,
+             start_ns: int | None = None) -> Iterator[RawMessage]:
+    """Messages of ``topics`` (default: all) as stored (CDR bytes), time-stamp order."""
     with _any_reader(bag) as reader:
         conns = _select(reader, topics, Path(bag), need_definitions=False)
-        for conn, timestamp, raw in reader.messages(connections=conns):
+        for conn, timestamp, raw in reader.messages(connections=conns, start=start_ns):
             yield RawMessage(conn.topic, conn.msgtype, timestamp, bytes(raw),
                              tuple(getattr(conn.ext, "offered_qos_profiles", ()) or ()))
 

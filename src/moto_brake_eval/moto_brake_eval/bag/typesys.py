@@ -88,3 +88,21 @@ def build_typestore() -> "Typestore":
             types.update(get_types_from_msg(path.read_text(), f"{OUR_PACKAGE}/msg/{path.stem}"))
         typestore.register(types)
     return typestore
+
+
+def message_class(msgtype: str):
+    """The generated Python class of ``pkg/msg/Type`` (for rclpy endpoints), or None.
+
+    Raw publishers/subscriptions still need the class: rclpy takes the type support from
+    it. Imported by name, as ``ros2 topic`` does, so any installed package works.
+    """
+    import importlib
+
+    parts = msgtype.split("/")
+    if len(parts) != 3:
+        return None
+    try:
+        module = importlib.import_module(f"{parts[0]}.{parts[1]}")
+    except ImportError:
+        return None
+    return getattr(module, parts[2], None)

@@ -78,11 +78,11 @@ class SimulatorNode(Node):
                                 "answer before the last command is held")
         self.max_misses = p("max_misses", 25, "lockstep: misses in a row of one controller "
                             "that fail the run; 0 = never fail")
-        self.autostart = p("autostart", True, "start once the controllers are discovered "
-                           "(false: wait for ~/start)")
-        self.extra_subscribers = p("extra_subscribers", 0, "autostart also waits for this "
-                                   "many extra subscribers of every sample topic (e.g. a "
-                                   "recorder)")
+        self.autostart = p("autostart", True, "start once the controllers are matched "
+                           "(false: wait for ~/start, then for the controllers)")
+        self.extra_subscribers = p("extra_subscribers", 0, "the start also waits for this "
+                                   "many subscribers of every topic we publish beyond the "
+                                   "controllers (e.g. a recorder)")
         self.exit_on_finish = p("exit_on_finish", False, "exit (status 0, or 1 on failure) "
                                 "when the run ends")
         self.publish_clock = p("publish_clock", True, "publish /clock (sim time)")
@@ -140,6 +140,7 @@ class SimulatorNode(Node):
 
         self.sim = Simulation(self.scenario, vehicle=self.vehicle, roads=self.roads)
         self.state = SimulatorStatus.STATE_WAITING
+        self.start_requested = self.autostart
         self.message = ""
         self.commands = [0.0, 0.0]
         self.answered = [False, False]
@@ -154,7 +155,13 @@ class SimulatorNode(Node):
         self._published_at = 0.0
 
     def _on_start(self, request, response):
-        response.success, response.message = self.start()
+        if self.state != SimulatorStatus.STATE_WAITING:
+            response.success = False
+            response.message = f"cannot start: the run is {self._state_name()}"
+        else:
+            self.start_requested = True
+            response.success = True
+            response.message = "starting as soon as the expected controllers are matched"
         return response
 
     def _on_reset(self, request, response):
@@ -165,9 +172,10 @@ class SimulatorNode(Node):
         response.success, response.message = True, "reset: waiting for ~/start or autostart"
         return response
 
-    def start(self) -> tuple[bool, str]:
+    def start(self) -> None:
+        """Begin the run now (the graph is assumed ready; see ``graph_ready``)."""
         if self.state != SimulatorStatus.STATE_WAITING:
-            return False, f"cannot start: the run is {self._state_name()}"
+            raise RuntimeError(f"cannot start: the run is {self._state_name()}")
         self.state = SimulatorStatus.STATE_RUNNING
         self._started_wall = time.monotonic()
         self.get_logger().info("run started")
@@ -176,7 +184,6 @@ class SimulatorNode(Node):
             self._tick_timer = self.create_timer(self.dt, self._on_tick, clock=self._steady)
         else:
             self._publish_sample()
-        return True, "started"
 
     def graph_ready(self) -> bool:
         """Every expected controller and extra subscriber is matched (autostart)."""
@@ -184,8 +191,9 @@ class SimulatorNode(Node):
         if self.wheel_pub.get_subscription_count() < n or \
                 self.speed_pub.get_subscription_count() < n:
             return False
-        if self.truth_pub.get_subscription_count() < self.extra_subscribers:
-            return False
+        for pub in (self.truth_pub, self.clock_pub, self.status_pub):
+            if pub.get_subscription_count() < self.extra_subscribers:
+                return False
         for i, expected in enumerate(self._expected):
             if expected and self.command_subs[i].get_publisher_count() < 1:
                 return False
@@ -253,19 +261,16 @@ class SimulatorNode(Node):
         msg.torque_command_rear = s.T_cmd_r
         msg.pitch = s.pitch
         msg.pitch_rate = s.pitch_rate
-        road = self.sim.road_front
-        msg.mu_peak = road.peak_mu
-        msg.road = road.name
+        road = self.roads.get(s.road_f)
+        msg.mu_peak = road.peak_mu if road is not None else float("nan")
+        msg.road = s.road_f
         msg.front_locked = s.locked_f
         msg.rear_locked = s.locked_r
         msg.rear_lift = s.rear_lift
         msg.stopped = s.stopped
 
-    def _open_loop_torques(self) -> tuple[float, float]:
-        return self.sim.open_loop_torque()
-
     def _torques(self) -> tuple[float, float]:
-        open_f, open_r = self._open_loop_torques()
+        open_f, open_r = self.sim.open_loop_command()
         return (self.commands[0] if self._expected[0] else open_f,
                 self.commands[1] if self._expected[1] else open_r)
 
@@ -277,7 +282,9 @@ class SimulatorNode(Node):
             self._finish(SimulatorStatus.STATE_FAILED, f"model failed: {exc}")
             return False
         if self.sim.done:
-            self._finish(SimulatorStatus.STATE_FINISHED, self.sim.done_reason)
+            reason = f"stopped (v <= {self.scenario.v_stop:g} m/s)" if self.sim.state.stopped \
+                else f"t_max = {self.scenario.t_max:g} s reached"
+            self._finish(SimulatorStatus.STATE_FINISHED, reason)
             return False
         return True
 
@@ -303,7 +310,7 @@ class SimulatorNode(Node):
 
     def _check_progress(self) -> None:
         if self.state == SimulatorStatus.STATE_WAITING:
-            if self.autostart and self.graph_ready():
+            if self.start_requested and self.graph_ready():
                 self.start()
             return
         if self.state != SimulatorStatus.STATE_RUNNING or self.mode != "lockstep":
@@ -360,6 +367,10 @@ class SimulatorNode(Node):
     def _finish(self, state: int, message: str) -> None:
         self.state = state
         self.message = message
+        # the state after the last command (stop distance and time are read from it)
+        truth = self._msgs[2]
+        self._fill_truth(truth, _stamp(self.sim.t), self.sim.k)
+        self.truth_pub.publish(truth)
         if self._tick_timer is not None:
             self.destroy_timer(self._tick_timer)
             self._tick_timer = None

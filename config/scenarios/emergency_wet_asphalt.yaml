@@ -1,0 +1,14 @@
+# Emergency stop from 100 km/h on wet_asphalt with the set-point at the road's peak slip
+# (DESIGN.md sec. 6): compare the stopping distance with v0^2 / (2 g min(mu_peak, l_f/h)).
+name: emergency_wet_asphalt
+description: Emergency stop from 100 km/h on wet_asphalt, set-point at peak slip.
+v0: 27.7778
+road: wet_asphalt
+setpoint: peak   # the road's peak slip, ln(theta1 theta2 / theta3) / theta2
+t_max: 8.0
+dt: 0.001
+physics_dt: 0.0001
+load_transfer: pitch
+relaxation: true
+cutout_speed: 3.0
+v_stop: 0.5

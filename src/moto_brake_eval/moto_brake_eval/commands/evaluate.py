@@ -1,0 +1,45 @@
+"""``moto-brake evaluate BAG... [--json FILE] [--plots DIR]``: figures from recorded runs."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "evaluate", help="J_s, J_norm (36), stopping distance, ... of recorded runs",
+        description="Read rosbag2 bags of moto-brake runs (only the bags: no re-simulation), "
+                    "print per run J_s per wheel over the controlled part, J_norm (36) across "
+                    "the bags given, stopping distance and time, lock and lift time, torque "
+                    "ripple and region switches; optionally write JSON and PNG plots.")
+    parser.add_argument("bags", nargs="+", type=Path, metavar="BAG")
+    parser.add_argument("--json", type=Path, metavar="FILE", help="write the figures as JSON")
+    parser.add_argument("--plots", type=Path, metavar="DIR",
+                        help="write fig3_front.png, fig3_rear.png and fig4_jnorm.png")
+    parser.add_argument("--namespace", default="/moto")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from moto_brake_eval.bag.errors import BagError
+    from moto_brake_eval.evaluation import evaluate_bags, format_table
+
+    try:
+        runs, jnorm = evaluate_bags(args.bags, args.namespace)
+    except BagError as exc:
+        print(f"moto-brake evaluate: {exc}", file=sys.stderr)
+        return 2
+    print(format_table([r.figures for r in runs]))
+    if args.json:
+        report = {"runs": [r.figures for r in runs], "jnorm": jnorm}
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(report, indent=2, default=float) + "\n")
+        print(f"figures: {args.json}")
+    if args.plots:
+        from moto_brake_eval.plots import write_all
+
+        for path in write_all(runs, args.plots):
+            print(f"plot: {path}")
+    return 0

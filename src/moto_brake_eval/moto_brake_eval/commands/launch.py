@@ -1,0 +1,46 @@
+"""``moto-brake launch SCENARIO --controller NAME [--mode M] [--record DIR]``."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "launch", help="run a scenario as separate processes (simulator, controllers, recorder)",
+        description="Start the simulator, both slip controllers and (with --record) the "
+                    "recorder as processes, wait for discovery, run to the end, stop "
+                    "everything cleanly. Exit status 1 if any process failed.")
+    parser.add_argument("scenario", help="scenario name (config/scenarios) or YAML path")
+    parser.add_argument("--controller", default="fs_sosm",
+                        help="sosm | gs_sosm | fs_sosm, or a controller YAML path")
+    parser.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
+    parser.add_argument("--record", type=Path, metavar="DIR",
+                        help="record the run into this rosbag2 directory (must not exist)")
+    parser.add_argument("--namespace", default="/moto")
+    parser.add_argument("--timeout", type=float, default=600.0,
+                        help="wall seconds before the run is abandoned")
+    parser.add_argument("--logs", type=Path, metavar="DIR",
+                        help="write each process's output to DIR/<name>.log")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from moto_brake_eval.launch import launch
+
+    if args.record is not None and args.record.exists():
+        print(f"moto-brake launch: --record {args.record} exists; choose a new directory",
+              file=sys.stderr)
+        return 2
+    result = launch(args.scenario, args.controller, args.mode, args.record, args.namespace,
+                    args.timeout, args.logs)
+    if result.exit_code:
+        for name, text in result.logs.items():
+            if text and result.return_codes.get(name):
+                print(f"--- {name} (exit {result.return_codes[name]}):\n{text[-2000:]}",
+                      file=sys.stderr)
+    else:
+        print(f"done in {result.wall_time_s:.1f} s: {result.status_message}"
+              + (f"; bag: {result.bag}" if result.bag else ""))
+    return result.exit_code

@@ -1,0 +1,129 @@
+"""Offline evaluation of recorded runs: bag -> RunRecord -> figures, J_norm across runs.
+
+Only the bag is read (no re-simulation): ground truth from ``vehicle_state``, the
+controllers' internals from ``controller_state/<wheel>``, the scenario name and the run's
+end from ``status``. The control period is the spacing of the sample stamps.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from moto_brake_eval.bag.errors import BagError
+from moto_brake_eval.closed_loop import RunRecord
+from moto_brake_eval.metrics import evaluate, normalise
+from moto_brake_eval.records import record_from_messages
+
+CONTROLLER_NAMES = {0: "sosm", 1: "gs_sosm", 2: "fs_sosm"}
+DEFAULT_CUTOUT = 3.0
+
+
+@dataclass
+class BagRun:
+    path: Path
+    record: RunRecord
+    figures: dict
+
+
+def _topics(namespace: str) -> dict[str, str]:
+    return {"truth": f"{namespace}/vehicle_state",
+            "front": f"{namespace}/controller_state/front",
+            "rear": f"{namespace}/controller_state/rear",
+            "status": f"{namespace}/status"}
+
+
+def record_from_bag(bag: Path | str, namespace: str = "/moto") -> RunRecord:
+    """The run recorded in ``bag`` as the record the offline loop would have produced."""
+    from moto_brake_eval.bag.reader import bag_info, read_messages
+
+    topics = _topics(namespace)
+    present = {t.name for t in bag_info(bag).topics}
+    if topics["truth"] not in present:
+        raise BagError(f"{bag}: no {topics['truth']} topic: not a moto-brake run "
+                       f"(topics: {', '.join(sorted(present)) or 'none'})")
+    streams: dict[str, dict] = {key: {} for key in topics}
+    wanted = {v: k for k, v in topics.items() if v in present}
+    statuses = []
+    for item in read_messages(bag, topics=list(wanted)):
+        key = wanted[item.topic]
+        if key == "status":
+            statuses.append(item.message)
+        else:
+            streams[key][int(item.message.sample)] = item.message
+    truth = streams["truth"]
+    if len(truth) < 2:
+        raise BagError(f"{bag}: {topics['truth']} holds {len(truth)} sample(s); need 2 or more")
+    ks = sorted(truth)
+    first, last = truth[ks[0]], truth[ks[-1]]
+    span_ns = _ns(last.header.stamp) - _ns(first.header.stamp)
+    dt_ns = round(span_ns / (ks[-1] - ks[0]))
+    dt = dt_ns / 1e9
+    scenario = statuses[-1].scenario if statuses else ""
+    controller = ""
+    for key in ("front", "rear"):
+        if streams[key]:
+            code = next(iter(streams[key].values())).controller
+            controller = CONTROLLER_NAMES.get(int(code), str(code))
+            break
+    record = record_from_messages(truth, streams["front"], streams["rear"], dt,
+                                  scenario=scenario, controller=controller,
+                                  cutout_speed=_cutout_speed(scenario))
+    return record
+
+
+def _ns(stamp) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def _cutout_speed(scenario: str) -> float:
+    # The cut-out speed only delimits "lock time above cut-out"; the scenario file names it.
+    if not scenario:
+        return DEFAULT_CUTOUT
+    try:
+        from moto_brake_sim.scenario import load_scenario
+
+        return float(load_scenario(scenario).cutout_speed)
+    except Exception:  # noqa: BLE001 - a bag from elsewhere: fall back to the default
+        return DEFAULT_CUTOUT
+
+
+def evaluate_bags(bags: list[Path | str], namespace: str = "/moto") -> tuple[list[BagRun], dict]:
+    """Figures per bag and J_norm (36) across them, keyed by a unique label per bag."""
+    runs = []
+    for bag in bags:
+        record = record_from_bag(bag, namespace)
+        runs.append(BagRun(Path(bag), record, evaluate(record)))
+    labels = run_labels(runs)
+    jnorm = normalise({labels[i]: run.figures for i, run in enumerate(runs)})
+    for i, run in enumerate(runs):
+        run.figures["label"] = labels[i]
+        run.figures["bag"] = str(run.path)
+        run.figures["jnorm"] = jnorm[labels[i]]
+    return runs, jnorm
+
+
+def run_labels(runs: list[BagRun]) -> list[str]:
+    """Controller names as labels; the bag's name is added where two runs share one."""
+    names = [run.record.controller or run.path.name for run in runs]
+    return [name if names.count(name) == 1 else f"{name} ({run.path.name})"
+            for name, run in zip(names, runs)]
+
+
+def format_table(figures: list[dict]) -> str:
+    """The evaluation table printed by ``evaluate`` / ``compare`` / the demo."""
+    head = (f"{'run':<24}{'J_s front':>11}{'J_s rear':>10}{'Jn front':>9}{'Jn rear':>8}"
+            f"{'stop [m]':>10}{'stop [s]':>9}{'lock f/r [s]':>14}{'lift [s]':>9}"
+            f"{'ripple f':>10}{'switches':>9}")
+    lines = [head, "-" * len(head)]
+    for f in figures:
+        jn = f.get("jnorm", {})
+        lines.append(
+            f"{f.get('label', f.get('controller', '')):<24}{f['rmse_front']:>11.5f}"
+            f"{f['rmse_rear']:>10.5f}{jn.get('front', math.nan):>9.1f}"
+            f"{jn.get('rear', math.nan):>8.1f}{f['stop_distance_m']:>10.2f}"
+            f"{f['stop_time_s']:>9.3f}"
+            f"{f['lock_time_front_s']:>7.3f}/{f['lock_time_rear_s']:<6.3f}"
+            f"{f['rear_lift_time_s']:>9.3f}{f['torque_ripple_front']:>10.1f}"
+            f"{f['region_switches']:>9d}")
+    return "\n".join(lines)

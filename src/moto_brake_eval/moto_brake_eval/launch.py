@@ -1,0 +1,165 @@
+"""Our stand-in for ``ros2 launch``: one scenario run as separate processes.
+
+Starts the recorder (optional), both slip controllers and the simulator as processes of
+their own (:mod:`moto_brake_eval.processes`), waits until the graph is matched (the recorder
+subscribed to every topic of the run, the simulator matched with its controllers), asks the
+simulator to start (``~/start``), shows progress from its ``status``, and when the simulator
+exits stops everything else cleanly. The result is non-zero if any process failed.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from moto_brake_eval.processes import ProcessGroup
+
+WHEELS = ("front", "rear")
+# Topics of one run, relative to the namespace (plus /clock): what a recorder must hold.
+RUN_TOPICS = ("wheel_speeds", "vehicle_speed", "vehicle_state", "slip_setpoint/front",
+              "slip_setpoint/rear", "brake_torque/front", "brake_torque/rear",
+              "controller_state/front", "controller_state/rear", "status")
+
+
+class LaunchError(RuntimeError):
+    """A process of the run failed or the graph did not come up; the message says which."""
+
+
+@dataclass
+class LaunchResult:
+    exit_code: int
+    bag: Path | None
+    status_message: str
+    wall_time_s: float
+    return_codes: dict[str, int] = field(default_factory=dict)
+    logs: dict[str, str] = field(default_factory=dict)
+
+
+def ros_arguments(namespace: str, node_name: str, params: dict) -> list[str]:
+    args = ["--ros-args", "-r", f"__ns:={namespace}", "-r", f"__node:={node_name}"]
+    for key, value in params.items():
+        if isinstance(value, bool):
+            value = "true" if value else "false"
+        args += ["-p", f"{key}:={value}"]
+    return args
+
+
+def recorder_arguments(bag: Path, namespace: str) -> list[str]:
+    """Arguments of the ``recorder`` executable for one run's bag."""
+    return ["--output", str(bag), "--ros-args", "-r", f"__ns:={namespace}"]
+
+
+def launch(scenario: str, controller: str, mode: str = "lockstep", record: Path | None = None,
+           namespace: str = "/moto", timeout: float = 600.0, log_dir: Path | None = None,
+           progress: Callable[[str], None] | None = print,
+           discovery_timeout: float = 60.0) -> LaunchResult:
+    """Run ``scenario`` with ``controller`` on both wheels; record to ``record`` if given."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.experimental import EventsExecutor
+    from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
+    from std_srvs.srv import Trigger
+
+    from moto_brake_msgs.msg import SimulatorStatus
+    from moto_brake_sim.nodes.qos import status_qos
+
+    say = progress or (lambda _msg: None)
+    group = ProcessGroup(log_dir=log_dir)
+    lockstep = mode == "lockstep"
+    started = time.monotonic()
+    context = Context()
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    node = Node("moto_brake_launch", context=context)
+    executor = EventsExecutor(context=context)
+    executor.add_node(node)
+    statuses: list = []
+    node.create_subscription(SimulatorStatus, f"{namespace}/status", statuses.append,
+                             status_qos())
+    bag = None
+    failure = ""
+    try:
+        if record is not None:
+            bag = Path(record)
+            group.start_node("recorder", "moto_brake_eval", "recorder",
+                             recorder_arguments(bag, namespace))
+        for wheel in WHEELS:
+            group.start_node(f"controller_{wheel}", "moto_brake_control", "slip_controller",
+                             ros_arguments(namespace, f"slip_controller_{wheel}", {
+                                 "wheel": wheel, "config": controller,
+                                 "use_sim_time": lockstep}))
+        sim = group.start_node("simulator", "moto_brake_sim", "simulator",
+                               ros_arguments(namespace, "simulator", {
+                                   "scenario": scenario, "mode": mode, "autostart": False,
+                                   "exit_on_finish": True,
+                                   "extra_subscribers": 1 if record is not None else 0}))
+
+        def spin_until(predicate, limit, what):
+            deadline = time.monotonic() + limit
+            while not predicate():
+                dead = [p for p in group.processes if not p.running]
+                if dead:
+                    raise LaunchError(f"{dead[0].name} exited with status "
+                                      f"{dead[0].returncode} while waiting for {what}")
+                if time.monotonic() > deadline:
+                    raise LaunchError(f"timed out after {limit:.0f} s waiting for {what}")
+                executor.spin_once(timeout_sec=0.05)
+
+        if record is not None:
+            say("waiting for the recorder to subscribe to the run's topics ...")
+            topics = [f"{namespace}/{t}" for t in RUN_TOPICS] + ["/clock"]
+            spin_until(lambda: _all_subscribed(node, topics, "recorder"), discovery_timeout,
+                       "the recorder's subscriptions")
+        client = node.create_client(Trigger, f"{namespace}/simulator/start")
+        say("waiting for the simulator ...")
+        spin_until(lambda: client.service_is_ready(), discovery_timeout,
+                   "the simulator's ~/start service")
+        future = client.call_async(Trigger.Request())
+        spin_until(future.done, discovery_timeout, "the answer of ~/start")
+        if not future.result().success:
+            raise LaunchError(f"the simulator refused to start: {future.result().message}")
+        say(f"{scenario} with {controller} ({mode}): starting as soon as the controllers "
+            "are matched")
+        last_print = 0.0
+        deadline = time.monotonic() + timeout
+        while sim.running:
+            if time.monotonic() > deadline:
+                raise LaunchError(f"the run did not finish within {timeout:.0f} s")
+            for proc in group.processes:
+                if proc is not sim and not proc.running:
+                    raise LaunchError(f"{proc.name} exited with status {proc.returncode} "
+                                      "during the run")
+            executor.spin_once(timeout_sec=0.05)
+            if statuses and time.monotonic() - last_print > 1.0:
+                st = statuses[-1]
+                if st.state == SimulatorStatus.STATE_RUNNING:
+                    say(f"  t = {st.sim_time:6.3f} s  sample {st.sample:6d}  "
+                        f"{st.realtime_factor:5.1f}x real time")
+                    last_print = time.monotonic()
+        if sim.returncode != 0:
+            failure = f"simulator exited with status {sim.returncode}"
+    except LaunchError as exc:
+        failure = str(exc)
+    finally:
+        codes = group.stop_all()
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        context.try_shutdown()
+    message = statuses[-1].message if statuses else ""
+    bad = {name: code for name, code in codes.items() if code not in (0,)}
+    if not failure and bad:
+        failure = "; ".join(f"{name} exited with status {code}" for name, code in bad.items())
+    if failure:
+        say(f"launch failed: {failure}")
+    logs = {p.name: p.log() for p in group.processes}
+    return LaunchResult(1 if failure else 0, bag, failure or message,
+                        time.monotonic() - started, codes, logs)
+
+
+def _all_subscribed(node, topics, node_name: str) -> bool:
+    for topic in topics:
+        infos = node.get_subscriptions_info_by_topic(topic)
+        if not any(info.node_name == node_name for info in infos):
+            return False
+    return True

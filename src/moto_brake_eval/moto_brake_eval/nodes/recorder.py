@@ -1,0 +1,276 @@
+"""``recorder``: record topics into a rosbag2 bag (metadata.yaml + split MCAP files).
+
+    recorder [-o DIR] [--topics T ...] [--regex RE] [--namespace /moto] [--all]
+             [--split-duration 1.0] [--max-file-size BYTES] [--flush-interval 0.2]
+             [--ros-args -p use_sim_time:=true ...]
+
+Default selection: every topic under ``--namespace`` (``/moto``) plus ``/clock``. Topics
+are discovered as they appear (the graph is polled every 0.2 s) and subscribed *raw*, so
+the CDR bytes go to the bag unchanged; the QoS that the publishers offer is stored per
+topic (``offered_qos_profiles``), as rosbag2 does, and the subscription adapts to it
+(reliable only if every publisher is reliable, transient-local likewise).
+
+Time stamps: the receive time, taken when the subscription callback runs (rclpy's
+EventsExecutor runs it within microseconds of the arrival). Without ``use_sim_time`` it is
+the system clock (ns since the epoch); with ``use_sim_time:=true`` it is the node's ROS
+clock, driven by ``/clock``, so the bag's time axis is simulation time (0 until the first
+``/clock`` arrives).
+
+Every option is also a ROS parameter of the same name (``output``, ``topics``, ``regex``,
+``namespace``, ``all``, ``split_duration``, ``max_file_size``, ``flush_interval``);
+``--ros-args -p`` values win over the command line defaults.
+
+SIGINT/SIGTERM: the queued messages are drained, the last file closed, ``metadata.yaml``
+written, exit 0. SIGKILL: the closed files and every chunk flushed (at most
+``--flush-interval`` old) survive; ``moto-brake bag reindex DIR`` makes the bag whole.
+"""
+from __future__ import annotations
+
+import argparse
+import gc
+import re
+import signal
+import sys
+import time
+from datetime import datetime
+
+from moto_brake_sim import ros_env
+
+DEFAULT_NAMESPACE = "/moto"
+CLOCK_TOPIC = "/clock"
+SUBSCRIPTION_DEPTH = 2000  # 2 s of a 1 kHz topic; KEEP_LAST depths above 5000 are capped
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="recorder", description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("-o", "--output", default="",
+                        help="bag directory to create (default: rosbag2_<date>-<time>)")
+    parser.add_argument("--topics", nargs="+", default=[], metavar="TOPIC",
+                        help="record exactly these topics")
+    parser.add_argument("--regex", default="", help="record topics matching this regex")
+    parser.add_argument("--namespace", default=DEFAULT_NAMESPACE,
+                        help="default selection: topics under this namespace, plus /clock")
+    parser.add_argument("-a", "--all", action="store_true", help="record every topic")
+    parser.add_argument("--split-duration", type=float, default=1.0, metavar="S",
+                        help="start a new file after S seconds of messages (0: never)")
+    parser.add_argument("--max-file-size", type=int, default=16 * 2**20, metavar="BYTES",
+                        help="start a new file after BYTES (0: no limit)")
+    parser.add_argument("--flush-interval", type=float, default=0.2, metavar="S",
+                        help="hand the data to the OS every S seconds (bounds a SIGKILL's loss)")
+    return parser
+
+
+class TopicSelection:
+    """Which topic names to record (explicit list, regex, namespace + /clock, or all)."""
+
+    def __init__(self, topics=(), regex: str = "", namespace: str = DEFAULT_NAMESPACE,
+                 record_all: bool = False):
+        self.topics = {t if t.startswith("/") else "/" + t for t in topics if t}
+        self.regex = re.compile(regex) if regex else None
+        self.namespace = "/" + namespace.strip("/") if namespace.strip("/") else ""
+        self.record_all = record_all
+
+    def __call__(self, topic: str) -> bool:
+        if self.record_all:
+            return True
+        if self.topics or self.regex:
+            return topic in self.topics or bool(self.regex and self.regex.search(topic))
+        return (topic == CLOCK_TOPIC or not self.namespace
+                or topic == self.namespace or topic.startswith(self.namespace + "/"))
+
+
+def to_rosbags_qos(profile):
+    """rclpy QoSProfile -> rosbags Qos (the enum values are rmw's in both)."""
+    from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
+                                    QosReliability, QosTime)
+
+    def span(duration) -> QosTime:
+        ns = int(duration.nanoseconds)
+        return QosTime(ns // 1_000_000_000, ns % 1_000_000_000)
+
+    return Qos(QosHistory(int(profile.history)), int(profile.depth),
+               QosReliability(int(profile.reliability)), QosDurability(int(profile.durability)),
+               span(profile.deadline), span(profile.lifespan),
+               QosLiveliness(int(profile.liveliness)), span(profile.liveliness_lease_duration),
+               bool(profile.avoid_ros_namespace_conventions))
+
+
+def subscription_qos(offered):
+    """A QoS that matches every offered profile (what rosbag2's recorder adapts to)."""
+    from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
+
+    reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
+    latched = bool(offered) and all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                                    for q in offered)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=SUBSCRIPTION_DEPTH,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+class Recorder:
+    """The recording node's logic: graph polling, raw subscriptions, the split writer."""
+
+    def __init__(self, node, writer, selection: TopicSelection, flush_interval: float):
+        from moto_brake_eval.bag.typesys import build_typestore
+
+        self.node = node
+        self.writer = writer
+        self.select = selection
+        self.typestore = build_typestore()
+        self.ignored: set[str] = set()
+        self.subscriptions = {}
+        self.received = 0
+        use_sim_time = node.get_parameter("use_sim_time").value
+        self._clock = node.get_clock() if use_sim_time else None
+        node.create_timer(0.2, self.discover)
+        if flush_interval > 0:
+            node.create_timer(flush_interval, writer.flush)
+        self.discover()
+
+    def discover(self) -> None:
+        """Subscribe every newly appeared topic that is selected and has a publisher."""
+        for topic, types in self.node.get_topic_names_and_types():
+            if topic in self.subscriptions or topic in self.ignored or not self.select(topic):
+                continue
+            publishers = self.node.get_publishers_info_by_topic(topic)
+            if not publishers:
+                continue  # only subscribers so far: nothing to record, look again later
+            msgtype = types[0]
+            if len(types) > 1:
+                self._warn(f"{topic} has several types {types}; recording {msgtype}")
+            self._subscribe(topic, msgtype, [p.qos_profile for p in publishers])
+
+    def _subscribe(self, topic: str, msgtype: str, offered) -> None:
+        from moto_brake_eval.bag.typesys import ensure_type, message_class
+
+        cls = message_class(msgtype)
+        if cls is None or not ensure_type(self.typestore, msgtype):
+            self._warn(f"not recording {topic}: type {msgtype} is not installed "
+                       "(no Python module or no .msg definition in the ament index)")
+            self.ignored.add(topic)
+            return
+        conn = self.writer.add_connection(
+            topic, msgtype, typestore=self.typestore,
+            offered_qos_profiles=[to_rosbags_qos(q) for q in offered])
+        write = self.writer.write
+        time_ns = time.time_ns
+        clock = self._clock
+
+        if clock is not None:
+            def on_message(data: bytes) -> None:
+                write(conn, clock.now().nanoseconds, data)
+                self.received += 1
+        else:
+            def on_message(data: bytes) -> None:
+                # Callback time: the EventsExecutor rejects callbacks that take the
+                # message info (with rmw's received_timestamp); it runs a callback within
+                # microseconds of the arrival, so the difference is negligible.
+                write(conn, time_ns(), data)
+                self.received += 1
+
+        self.subscriptions[topic] = self.node.create_subscription(
+            cls, topic, on_message, subscription_qos(offered), raw=True)
+        self.node.get_logger().info(f"recording {topic} [{msgtype}]")
+
+    def _warn(self, text: str) -> None:
+        self.node.get_logger().warning(text)
+
+
+def default_output() -> str:
+    return datetime.now().strftime("rosbag2_%Y_%m_%d-%H_%M_%S")
+
+
+def _declare(node, options: argparse.Namespace) -> argparse.Namespace:
+    """Options as ROS parameters (``--ros-args -p`` overrides the command line)."""
+    from rcl_interfaces.msg import ParameterDescriptor
+    from rclpy.parameter import Parameter
+
+    values = {}
+    for name, value, kind in (
+            ("output", options.output, Parameter.Type.STRING),
+            ("topics", list(options.topics), Parameter.Type.STRING_ARRAY),
+            ("regex", options.regex, Parameter.Type.STRING),
+            ("namespace", options.namespace, Parameter.Type.STRING),
+            ("all", options.all, Parameter.Type.BOOL),
+            ("split_duration", float(options.split_duration), Parameter.Type.DOUBLE),
+            ("max_file_size", int(options.max_file_size), Parameter.Type.INTEGER),
+            ("flush_interval", float(options.flush_interval), Parameter.Type.DOUBLE)):
+        # An empty list has no type of its own: declare the type explicitly.
+        param = node.declare_parameter(name, value if value != [] else kind,
+                                       ParameterDescriptor(read_only=True))
+        values[name] = param.value if param.value is not None else value
+    values["topics"] = list(values["topics"] or [])
+    return argparse.Namespace(**values)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ros_env.prepare()
+    import rclpy
+    from rclpy.experimental import EventsExecutor
+    from rclpy.signals import SignalHandlerOptions
+    from rclpy.utilities import remove_ros_args
+
+    argv = list(sys.argv if argv is None else argv)
+    options = build_parser().parse_args(remove_ros_args(argv)[1:])
+    # Our own handlers: SIGINT and SIGTERM must both finish the bag, not just stop rclpy.
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda signum, _frame: stop.append(signum))
+    node = rclpy.create_node("recorder")
+    try:
+        return _record(node, _declare(node, options), stop, EventsExecutor)
+    finally:
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+
+
+def _record(node, options, stop, executor_type) -> int:
+    from pathlib import Path
+
+    from moto_brake_eval.bag.writer import SplitBagWriter
+    from rosbags.rosbag2 import WriterError
+
+    output = Path(options.output or default_output())
+    writer = SplitBagWriter(output, max_duration_ns=int(options.split_duration * 1e9),
+                            max_bytes=options.max_file_size,
+                            custom_data={"recorder": "moto_brake_eval/recorder"})
+    try:
+        writer.open()
+    except (WriterError, OSError) as exc:
+        print(f"recorder: cannot create the bag: {exc}", file=sys.stderr)
+        return 2
+    selection = TopicSelection(options.topics, options.regex, options.namespace, options.all)
+    recorder = Recorder(node, writer, selection, options.flush_interval)
+    executor = executor_type(context=node.context)
+    executor.add_node(node)
+    node.get_logger().info(f"recording to {output}")
+    gc.freeze()  # set-up objects leave the collector's scans: fewer latency spikes
+    try:
+        while not stop:
+            executor.spin_once(timeout_sec=0.1)
+        _drain(executor, recorder)
+    finally:
+        writer.close()
+        executor.shutdown()
+    print(f"recorder: {recorder.received} message(s) on {len(recorder.subscriptions)} "
+          f"topic(s) written to {output}", file=sys.stderr)
+    return 0
+
+
+def _drain(executor, recorder, quiet: float = 0.2, limit: float = 2.0) -> None:
+    """Take what is already queued (until ``quiet`` s pass without a message, at most ``limit``)."""
+    deadline = time.monotonic() + limit
+    last_count, last_change = recorder.received, time.monotonic()
+    while time.monotonic() < deadline and time.monotonic() - last_change < quiet:
+        executor.spin_once(timeout_sec=0.02)
+        if recorder.received != last_count:
+            last_count, last_change = recorder.received, time.monotonic()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,53 @@
+"""Run a scenario through the ROS graph and collect what it published into a RunRecord.
+
+Shared by the lockstep/realtime integration tests: ``collect`` subscribes ground truth,
+both controller states and the simulator status; ``run_in_process`` composes the three
+nodes in one EventsExecutor (the ``graph`` executable's composition).
+"""
+from __future__ import annotations
+
+import time
+
+from moto_brake_msgs.msg import SimulatorStatus, SlipControllerState, VehicleState
+
+from moto_brake_eval.records import by_sample, record_from_messages
+from moto_brake_sim.nodes.qos import control_qos, status_qos
+
+DONE = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
+
+
+class Collector:
+    """Subscriptions of a test node that keep every sample of a run."""
+
+    def __init__(self, node, namespace: str = "/moto"):
+        self.node = node
+        self.truth, self.front, self.rear, self.status = [], [], [], []
+        qos = control_qos()
+        self.subs = [
+            node.create_subscription(VehicleState, f"{namespace}/vehicle_state",
+                                     self.truth.append, qos),
+            node.create_subscription(SlipControllerState, f"{namespace}/controller_state/front",
+                                     self.front.append, qos),
+            node.create_subscription(SlipControllerState, f"{namespace}/controller_state/rear",
+                                     self.rear.append, qos),
+            node.create_subscription(SimulatorStatus, f"{namespace}/status",
+                                     self.status.append, status_qos()),
+        ]
+
+    def matched(self) -> bool:
+        return all(s.get_publisher_count() > 0 for s in self.subs)
+
+    def finished(self) -> bool:
+        return bool(self.status) and self.status[-1].state in DONE
+
+    def record(self, dt: float, **meta):
+        return record_from_messages(by_sample(self.truth), by_sample(self.front),
+                                    by_sample(self.rear), dt, **meta)
+
+
+def spin_until(executor, predicate, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"timed out after {timeout:.0f} s waiting for {what}")
+        executor.spin_once(timeout_sec=0.05)

@@ -1,0 +1,58 @@
+"""Lockstep in one process reproduces the offline loop: same floats, every sample."""
+import numpy as np
+import pytest
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from graph_run import Collector, spin_until
+from moto_brake_eval.closed_loop import run_offline
+from moto_brake_eval.metrics import evaluate
+from moto_brake_eval.nodes.graph import compose
+
+EXACT = ("rmse_front", "rmse_rear", "stop_distance_m", "lock_time_front_s", "lock_time_rear_s",
+         "rear_lift_time_s", "region_switches", "torque_ripple_front", "torque_ripple_rear")
+
+
+def run_lockstep(context, scenario: str, controller: str):
+    nodes = compose(context, scenario, controller, simulator_overrides=[
+        Parameter("autostart", value=False)])
+    sim = nodes[0]
+    probe = Node("lockstep_probe", context=context)
+    collector = Collector(probe)
+    executor = EventsExecutor(context=context)
+    for n in (*nodes, probe):
+        executor.add_node(n)
+    try:
+        spin_until(executor, lambda: collector.matched() and sim.graph_ready(), 20,
+                   "the graph to be matched")
+        sim.start()
+        spin_until(executor, collector.finished, 300, "the run to finish")
+        spin_until(executor, lambda: len(collector.truth) >= sim.sim.k + 1, 10,
+                   "the last samples")
+        return sim, collector
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        for n in (*nodes, probe):
+            n.destroy_node()
+
+
+@pytest.mark.parametrize("controller", ["sosm", "gs_sosm", "fs_sosm"])
+def test_lockstep_paper_steps_equals_offline(rclpy_context, controller):
+    sim, collector = run_lockstep(rclpy_context, "paper_steps", controller)
+    status = collector.status[-1]
+    assert status.message and status.state == status.STATE_FINISHED, status.message
+    assert status.missed_front == 0 and status.missed_rear == 0
+    ros = collector.record(sim.dt, scenario="paper_steps", controller=controller,
+                           cutout_speed=sim.sim.scenario.cutout_speed)
+    offline = run_offline("paper_steps", controller)
+    assert len(ros) == len(offline) > 1000
+    # every torque command and every controller internal, bit for bit
+    for column in ("torque_cmd_f", "torque_cmd_r", "s_f", "s_r", "z_max_f", "z_max_r",
+                   "v", "x", "slip_f", "slip_r", "mode_f", "region_r"):
+        np.testing.assert_array_equal(getattr(ros, column), getattr(offline, column),
+                                      err_msg=column)
+    a, b = evaluate(ros), evaluate(offline)
+    for key in EXACT:
+        assert a[key] == b[key], (key, a[key], b[key])
+    assert a["stop_time_s"] == pytest.approx(b["stop_time_s"], abs=1e-9)
