@@ -219,3 +219,49 @@ def format_table(rows) -> str:
                      f"{r['G1']:10.5f} {r['G2']:10.5f} {r['F']:10.3f} {r['alpha_star']:7.3f} "
                      f"{r['V_min']:10.1f} {r['V']:10.1f}  {'yes' if r['ok'] else 'NO: ' + r['reason']}")
     return "\n".join(lines)
+
+
+def fit_slip_rate(vehicle, roads, cfg: ControllerConfig, env: Envelope = Envelope(),
+                  safety: float = 0.95) -> float:
+    """Largest envelope slip-rate bound D for which `cfg`'s gains satisfy (4)/(17)/(19).
+
+    F is proportional to D (phi vanishes at rest), so with m_i = V_min_i at D = 1 the
+    answer is ``safety * min_i V_i / m_i`` (FS-SOSM: also V_Max). Returns 0 when an
+    alpha* already breaks its interval (no D helps).
+    """
+    unit = dataclasses.replace(env, slip_rate=1.0, setpoint_accel=0.0)
+    best = math.inf
+    for wheel in WHEELS:
+        w = cfg.wheel(wheel)
+        bounds = region_bounds(vehicle, roads, cfg, wheel, unit)
+        n = len(bounds)
+        alphas = list(w.alpha_star) if len(w.alpha_star) == n else [w.alpha_star[0]] * n
+        if any(not (0 < a <= 1 and a < 3 * b.G1 / b.G2) for a, b in zip(alphas, bounds)):
+            return 0.0
+        ms = [v_min(a, b.G1, b.G2, b.F) for a, b in zip(alphas, bounds)]
+        if cfg.controller == "fs_sosm":
+            vmax = max(b.F / (a * b.G1) for a, b in zip(alphas, bounds))
+            ms = [max(m, vmax) for m in ms]
+        best = min(best, min(V / m for V, m in zip(w.V, ms)))
+    return safety * best
+
+
+def unflatten(flat: dict) -> dict:
+    tree: dict = {}
+    for name, value in flat.items():
+        node = tree
+        parts = name.split(".")
+        for p in parts[:-1]:
+            node = node.setdefault(p, {})
+        node[parts[-1]] = value
+    return tree
+
+
+def config_yaml(cfg: ControllerConfig, header: str = "") -> str:
+    """The ``ros__parameters`` YAML text of `cfg` (loadable by `load_controller_config`)."""
+    import yaml
+    from .config import to_parameters
+    tree = {"/**": {"ros__parameters": unflatten(to_parameters(cfg))}}
+    body = yaml.safe_dump(tree, sort_keys=False, default_flow_style=None, width=100)
+    lines = [f"# {line}".rstrip() for line in header.strip().splitlines()] if header else []
+    return "\n".join(lines + [body])

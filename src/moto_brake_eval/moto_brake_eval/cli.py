@@ -14,6 +14,7 @@ from moto_brake_sim import ros_env
 # Order is the order of ``moto-brake --help``.
 COMMANDS = (
     "node",
+    "param",
     "simulate",
     "compare",
     "design_gains",

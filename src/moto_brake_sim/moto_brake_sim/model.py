@@ -2,7 +2,8 @@
 
 States: vehicle speed ``v``, CoG distance ``x``, wheel speeds ``w_f, w_r`` (20), tyre
 forces ``Fx_f, Fx_r`` (first-order relaxation towards ``Fz mu(slip)``, (21)/(24)),
-suspension heave ``z`` (down +) and pitch ``theta`` (nose down +) with their rates,
+front/rear suspension compressions ``d_f, d_r`` and their rates (heave ``z``, down +,
+and pitch ``theta``, nose down +, follow from them),
 actual brake torques ``Tb_f, Tb_r`` (first-order actuator, Sec. V), wheel angles (for
 tone-ring sensors) and the dissipated energy.
 

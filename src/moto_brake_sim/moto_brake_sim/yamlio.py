@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable
 
 import yaml
 
@@ -126,6 +126,3 @@ def string(value: Any, file: Any, field: str, choices: Iterable[str] | None = No
             raise ConfigError(file, field, value, f"must be one of: {', '.join(choices)}")
     return value
 
-
-def as_mapping(data: Mapping) -> dict:
-    return dict(data)

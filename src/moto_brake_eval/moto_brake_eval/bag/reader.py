@@ -141,8 +141,12 @@ def _any_reader(bag: Path | str):
 
     path = Path(bag)
     _check_layout(path)
+    from rosbags.typesys import Stores, get_typestore
+
     try:
-        reader = AnyReader([path])  # no default typestore: the bag's definitions only
+        # Only the bag's own definitions: the fallback store (used by rosbags when the bag
+        # has none at all) is empty, so such a bag still opens for info and raw playback.
+        reader = AnyReader([path], default_typestore=get_typestore(Stores.EMPTY))
         reader.open()
     except (AnyReaderError, OSError, KeyError, ValueError) as exc:
         raise BagError(f"{path}: cannot open ({_one_line(exc)})") from None

@@ -1,0 +1,72 @@
+"""Controller configuration: shipped files, flat ROS names, refusals with the inequality."""
+import pytest
+
+from moto_brake_control.config import (PARAMETERS, config_from_parameters, load_controller_config,
+                                       parameters_from_yaml, resolve_config_path, to_parameters,
+                                       validate_controller_config)
+from moto_brake_control.errors import ControllerConfigError
+
+
+@pytest.mark.parametrize("name", ["sosm", "gs_sosm", "fs_sosm"])
+def test_shipped_configs_load_and_validate(name):
+    cfg = load_controller_config(name)
+    assert cfg.controller == name
+    assert validate_controller_config(cfg) == []
+    assert cfg.front.V != cfg.rear.V            # front/rear tuned for their loads (Sec. V)
+
+
+@pytest.mark.parametrize("name", ["sosm", "gs_sosm", "fs_sosm"])
+def test_flat_ros_parameters_round_trip(name):
+    cfg = load_controller_config(name)
+    flat = to_parameters(cfg)
+    for k, v in flat.items():   # ROS: scalars or homogeneous non-empty arrays
+        assert isinstance(v, (str, float, bool)) or (isinstance(v, list) and v and
+                                                       all(isinstance(x, float) for x in v)), k
+    assert set(flat) == {p.name for p in PARAMETERS}
+    assert config_from_parameters(flat) == cfg
+    raw = parameters_from_yaml(resolve_config_path(name).read_text())
+    assert "front.V" in raw and "differentiator.L" in raw and "speed_bands" in raw
+
+
+def test_violating_V_refused_with_inequality_and_numbers():
+    cfg = load_controller_config("fs_sosm")
+    bad = cfg.replace_wheel("front", V=(cfg.front.V[0], 1.0) + cfg.front.V[2:])
+    reasons = validate_controller_config(bad)
+    assert any(r.startswith("fs_sosm.front.V[1] = 1 violates (17): V_i > ") for r in reasons), reasons
+    with pytest.raises(ControllerConfigError) as exc:
+        from moto_brake_control.config import check_controller_config
+        check_controller_config(bad, source="x.yaml")
+    assert isinstance(exc.value, ValueError)
+    assert "front.V[1] = 1 violates (17)" in str(exc.value)
+    # the number on the right-hand side is the bound computed from G1, G2, F
+    rhs = float(reasons[0].split("= ")[-1].split()[0])
+    assert rhs > 1.0
+
+
+def test_alpha_outside_interval_refused():
+    cfg = load_controller_config("sosm")
+    bad = cfg.replace_wheel("rear", alpha_star=(1.5,))
+    r = validate_controller_config(bad)
+    assert r and r[0].startswith("sosm.rear.alpha_star[0] = 1.5 violates (4)")
+
+
+def test_gs_requires_common_alpha():
+    cfg = load_controller_config("gs_sosm")
+    bad = cfg.replace_wheel("front", alpha_star=(0.3, 0.2, 0.3, 0.3))
+    assert any("GS-SOSM switches V only" in r for r in validate_controller_config(bad))
+
+
+def test_structural_refusals():
+    cfg = load_controller_config("fs_sosm")
+    r = validate_controller_config(cfg.replace(speed_bands=(18.0, 10.0, 25.0)))
+    assert any("strictly increasing" in x for x in r)
+    r = validate_controller_config(cfg.replace_wheel("rear", V=(1.0, 2.0)))
+    assert any("needs 4" in x for x in r)
+    with pytest.raises(ControllerConfigError, match="unknown parameter"):
+        config_from_parameters({"front.Vx": [1.0]})
+    assert config_from_parameters({"wheel": "front"}, ignore_unknown=True)
+
+
+def test_override_at_load_is_checked():
+    with pytest.raises(ControllerConfigError, match="violates"):
+        load_controller_config("gs_sosm", overrides={"rear.V": [1.0, 1.0, 1.0, 1.0]})

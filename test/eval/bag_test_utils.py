@@ -1,0 +1,71 @@
+"""Helpers for the bag tests: write bags from rclpy messages, run the CLI, compare fields."""
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from moto_brake_sim import ros_env
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "test" / "ros"))  # msg_fixtures (populated messages)
+
+
+def moto_brake(*args: str, timeout: float = 60.0) -> subprocess.CompletedProcess:
+    """Run ``bin/moto-brake`` as a user would; text output captured."""
+    return subprocess.run([str(ROOT / "bin" / "moto-brake"), *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout,
+                          env=ros_env.child_environment(), cwd=str(ROOT))
+
+
+def ros_type_name(msg) -> str:
+    """``pkg/msg/Type`` of an rclpy message instance."""
+    module = type(msg).__module__.split(".")
+    return f"{module[0]}/msg/{type(msg).__name__}"
+
+
+def write_bag(path: Path, messages, **writer_options) -> Path:
+    """A bag (our split writer) from ``(topic, rclpy message, timestamp_ns)`` triples.
+
+    Serialised by rclpy (the same bytes a publisher sends), definitions from our typestore:
+    what the recorder writes, without a ROS graph. Usable to make reference bags.
+    """
+    from rclpy.serialization import serialize_message
+
+    from moto_brake_eval.bag.typesys import build_typestore, ensure_type
+    from moto_brake_eval.bag.writer import SplitBagWriter
+
+    typestore = build_typestore()
+    with SplitBagWriter(path, **writer_options) as writer:
+        conns = {}
+        for topic, msg, stamp in messages:
+            if topic not in conns:
+                msgtype = ros_type_name(msg)
+                assert ensure_type(typestore, msgtype), msgtype
+                conns[topic] = writer.add_connection(topic, msgtype, typestore=typestore)
+            writer.write(conns[topic], int(stamp), serialize_message(msg))
+    return path
+
+
+def assert_fields_equal(expected, actual, where: str = "") -> None:
+    """Every field of the rclpy message ``expected`` equals the same attribute of ``actual``
+    (a rosbags or mcap_ros2 decoded object), recursively."""
+    for name in expected.get_fields_and_field_types():
+        want, got = getattr(expected, name), getattr(actual, name)
+        label = f"{where}.{name}" if where else name
+        if hasattr(want, "get_fields_and_field_types"):
+            assert_fields_equal(want, got, label)
+        else:
+            # == on floats is exact: the CDR bytes went through unchanged or not at all.
+            assert got == want, f"{label}: {got!r} != {want!r}"
+
+
+def drain(executor, received: list, quiet: float = 0.3, limit: float = 5.0) -> None:
+    """Spin until no message arrived for ``quiet`` s (for counting after a sender ended)."""
+    deadline = time.monotonic() + limit
+    count, changed = len(received), time.monotonic()
+    while time.monotonic() < deadline and time.monotonic() - changed < quiet:
+        executor.spin_once(timeout_sec=0.02)
+        if len(received) != count:
+            count, changed = len(received), time.monotonic()

@@ -1,0 +1,39 @@
+"""Pairing by sample index: a controller answers sample k only with k's own inputs."""
+from moto_brake_control.sample_sync import SampleAssembler
+
+
+def test_inputs_pair_by_sample_in_any_arrival_order():
+    sync = SampleAssembler(sync_setpoint=True)
+    assert sync.setpoint(0, 0.1) is None
+    assert sync.wheel(0, 0, 90.0, True) is None
+    ready = sync.vehicle(0, 27.0, True)
+    assert (ready.sample, ready.wheel_speed, ready.vehicle_speed, ready.slip_setpoint) == \
+        (0, 90.0, 27.0, 0.1)
+    # sample 1 arrives vehicle-first, set-point last
+    assert sync.vehicle(1, 26.9, True) is None
+    assert sync.wheel(1, 1_000_000, 89.0, False) is None
+    ready = sync.setpoint(1, 0.15)
+    assert ready.sample == 1 and ready.slip_setpoint == 0.15 and ready.valid is False
+
+
+def test_never_answers_out_of_order_and_drops_stale_partials():
+    sync = SampleAssembler(sync_setpoint=False, default_setpoint=0.07)
+    sync.wheel(5, 0, 1.0, True)          # sample 5 never completes
+    ready = sync.wheel(6, 0, 2.0, True) or sync.vehicle(6, 3.0, True)
+    assert ready.sample == 6 and ready.slip_setpoint == 0.07
+    assert sync.vehicle(5, 3.0, True) is None  # late partner of a skipped sample
+    assert sync.wheel(6, 0, 2.0, True) is None  # duplicate of an answered sample
+
+
+def test_latest_setpoint_is_used_without_sync():
+    sync = SampleAssembler(sync_setpoint=False)
+    sync.setpoint(0, 0.12)
+    sync.wheel(0, 0, 1.0, True)
+    assert sync.vehicle(0, 2.0, True).slip_setpoint == 0.12
+
+
+def test_pending_samples_are_bounded():
+    sync = SampleAssembler(sync_setpoint=True)
+    for k in range(10 * SampleAssembler.MAX_PENDING):
+        sync.wheel(k, 0, 1.0, True)
+    assert len(sync._pending) <= SampleAssembler.MAX_PENDING

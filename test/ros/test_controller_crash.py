@@ -1,0 +1,45 @@
+"""Killing the front controller mid-run: the simulator counts misses and runs on, the rear
+controller is unaffected, and a restarted front controller resumes."""
+import signal
+
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+
+from graph_run import Collector, spin_until
+from moto_brake_eval.launch import ros_arguments
+from test_lockstep_processes import request_start, start_graph
+
+
+def test_front_controller_killed_and_restarted(rclpy_context, processes):
+    start_graph(processes, "gs_sosm", simulator_params={"answer_timeout": 0.1,
+                                                         "max_misses": 0})
+    front = processes.processes[0]
+    node = Node("crash_probe", context=rclpy_context)
+    executor = EventsExecutor(context=rclpy_context)
+    executor.add_node(node)
+    collector = Collector(node)
+    try:
+        spin_until(executor, collector.matched, 30, "the graph's publishers")
+        request_start(executor, node)
+        spin_until(executor, lambda: len(collector.front) > 500, 60, "500 answered samples")
+        front.send(signal.SIGKILL)
+        front.popen.wait(10)
+        killed_at = collector.front[-1].sample
+        spin_until(executor, lambda: collector.status and collector.status[-1].missed_front >= 3,
+                   30, "the simulator to report misses")
+        assert collector.status[-1].state == collector.status[-1].STATE_RUNNING
+        processes.start_node("controller_front_restarted", "moto_brake_control",
+                             "slip_controller", ros_arguments("/moto", "slip_controller_front", {
+                                 "wheel": "front", "config": "gs_sosm", "use_sim_time": True}))
+        spin_until(executor, lambda: collector.front[-1].sample > killed_at + 200, 60,
+                   "the restarted controller to answer")
+        spin_until(executor, collector.finished, 300, "the run to finish")
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+    status = collector.status[-1]
+    assert status.state == status.STATE_FINISHED, status.message
+    assert status.missed_front >= 3 and status.missed_rear == 0
+    answered_rear = {m.sample for m in collector.rear}
+    assert answered_rear >= set(range(status.sample))  # the rear answered every sample
+    resumed = [m for m in collector.front if m.sample > killed_at]
+    assert len(resumed) > 200 and resumed[-1].sample == status.sample - 1

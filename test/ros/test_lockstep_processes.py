@@ -1,0 +1,61 @@
+"""The three executables as separate processes, lockstep: same floats as the offline loop."""
+import numpy as np
+import pytest
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from std_srvs.srv import Trigger
+
+from graph_run import Collector, spin_until
+from moto_brake_eval.closed_loop import run_offline
+from moto_brake_eval.launch import ros_arguments
+from moto_brake_eval.metrics import evaluate
+
+
+def start_graph(processes, controller, simulator_params=None, controller_params=None):
+    for wheel in ("front", "rear"):
+        processes.start_node(f"controller_{wheel}", "moto_brake_control", "slip_controller",
+                             ros_arguments("/moto", f"slip_controller_{wheel}", {
+                                 "wheel": wheel, "config": controller, "use_sim_time": True,
+                                 **(controller_params or {})}))
+    return processes.start_node("simulator", "moto_brake_sim", "simulator",
+                                ros_arguments("/moto", "simulator", {
+                                    "scenario": "paper_steps", "autostart": False,
+                                    **(simulator_params or {})}))
+
+
+def request_start(executor, node):
+    client = node.create_client(Trigger, "/moto/simulator/start")
+    spin_until(executor, client.service_is_ready, 30, "the ~/start service")
+    future = client.call_async(Trigger.Request())
+    spin_until(executor, future.done, 10, "the answer of ~/start")
+    assert future.result().success, future.result().message
+
+
+@pytest.mark.parametrize("controller", ["sosm", "fs_sosm"])
+def test_separate_processes_reproduce_offline(rclpy_context, processes, controller):
+    start_graph(processes, controller)
+    node = Node("lockstep_processes_probe", context=rclpy_context)
+    executor = EventsExecutor(context=rclpy_context)
+    executor.add_node(node)
+    collector = Collector(node)
+    try:
+        spin_until(executor, collector.matched, 30, "the graph's publishers")
+        request_start(executor, node)
+        spin_until(executor, collector.finished, 300, "the run to finish")
+        status = collector.status[-1]
+        assert status.state == status.STATE_FINISHED, status.message
+        final_k = status.sample
+        spin_until(executor, lambda: len(collector.truth) >= final_k + 1, 10, "the last samples")
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+    assert status.missed_front == 0 and status.missed_rear == 0
+    offline = run_offline("paper_steps", controller)
+    ros = collector.record(offline.dt, scenario="paper_steps", controller=controller,
+                           cutout_speed=offline.cutout_speed)
+    assert len(ros) == len(offline)
+    for column in ("torque_cmd_f", "torque_cmd_r", "s_f", "s_r", "x", "v"):
+        np.testing.assert_array_equal(getattr(ros, column), getattr(offline, column),
+                                      err_msg=column)
+    a, b = evaluate(ros), evaluate(offline)
+    assert (a["rmse_front"], a["rmse_rear"], a["stop_distance_m"]) == \
+        (b["rmse_front"], b["rmse_rear"], b["stop_distance_m"])
