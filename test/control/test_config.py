@@ -39,7 +39,8 @@ def test_violating_V_refused_with_inequality_and_numbers():
     assert isinstance(exc.value, ValueError)
     assert "front.V[1] = 1 violates (17)" in str(exc.value)
     # the number on the right-hand side is the bound computed from G1, G2, F
-    rhs = float(reasons[0].split("= ")[-1].split()[0])
+    import re
+    rhs = float(re.search(r"\) = ([0-9.e+-]+) \(region", reasons[0]).group(1))
     assert rhs > 1.0
 
 

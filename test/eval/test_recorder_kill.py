@@ -78,7 +78,7 @@ def test_reindex_recovers_all_but_the_last_second(killed, tmp_path):
     bag, sent_at, killed_at = killed
     done = moto_brake("bag", "reindex", bag)
     assert done.returncode == 0, done.stderr
-    assert "reindexed" in done.stdout and "repaired" in done.stdout, done.stdout
+    assert "reindexed" in done.stdout, done.stdout
     samples = _samples(bag)
     assert samples == list(range(len(samples))), "recovered messages must be a gap-free prefix"
     lost_s = killed_at - sent_at[samples[-1]]

@@ -106,19 +106,19 @@ def test_read_only_parameters_cannot_change(driver):
 def test_nan_input_triggers_the_fail_safe_and_clears(driver):
     for _ in range(20):
         good = driver.send()
-    assert good.mode == good.MODE_ACTIVE and good.fault_flags & good.FAULT_NAN == 0
+    assert good.mode == BrakeTorqueCommand.MODE_ACTIVE and good.fault_flags & good.FAULT_NAN == 0
     bad = driver.send(wheel=math.nan)
-    assert bad.mode == bad.MODE_FAILSAFE and bad.fault_flags & bad.FAULT_NAN
+    assert bad.mode == BrakeTorqueCommand.MODE_FAILSAFE and bad.fault_flags & bad.FAULT_NAN
     assert bad.torque == pytest.approx(good.torque, rel=0.05)  # held, not dropped
     again = driver.send()
-    assert again.mode == again.MODE_ACTIVE and again.fault_flags & again.FAULT_NAN == 0
+    assert again.mode == BrakeTorqueCommand.MODE_ACTIVE and again.fault_flags & again.FAULT_NAN == 0
 
 
 def test_invalid_sensor_flag_triggers_the_fail_safe(driver):
     for _ in range(5):
         driver.send()
     bad = driver.send(valid=False)
-    assert bad.mode == bad.MODE_FAILSAFE and bad.fault_flags & bad.FAULT_INVALID
+    assert bad.mode == BrakeTorqueCommand.MODE_FAILSAFE and bad.fault_flags & bad.FAULT_INVALID
 
 
 def test_stale_input_trips_the_watchdog_then_recovers(driver):
@@ -129,9 +129,9 @@ def test_stale_input_trips_the_watchdog_then_recovers(driver):
     spin_until(driver.executor, lambda: any(s.fault_flags & s.FAULT_STALE
                                             for s in driver.states[n:]), 5, "the watchdog")
     stale = [s for s in driver.states[n:] if s.fault_flags & s.FAULT_STALE][-1]
-    assert stale.mode == stale.MODE_FAILSAFE and stale.sample == good.sample
+    assert stale.mode == BrakeTorqueCommand.MODE_FAILSAFE and stale.sample == good.sample
     back = driver.send()
-    assert back.mode == back.MODE_ACTIVE and not back.fault_flags & back.FAULT_STALE
+    assert back.mode == BrakeTorqueCommand.MODE_ACTIVE and not back.fault_flags & back.FAULT_STALE
 
 
 def test_gains_that_break_the_design_inequalities_are_refused_at_startup(rclpy_context):

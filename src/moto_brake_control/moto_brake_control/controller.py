@@ -44,6 +44,8 @@ PHASE_IDLE, PHASE_INIT, PHASE_OUTER, PHASE_SOSM, PHASE_CUTOUT, PHASE_FAILSAFE = 
 PHASE_NAMES = ("IDLE", "INIT", "OUTER", "SOSM", "CUTOUT", "FAILSAFE")
 FAULT_NONE, FAULT_STALE, FAULT_INVALID, FAULT_NAN, FAULT_SATURATED = 0, 1, 2, 4, 8
 CONTROLLER_CODES = {"sosm": 0, "gs_sosm": 1, "fs_sosm": 2}
+# what OuterLaw (13)-(15) remembers between samples (the rest are its parameters)
+OUTER_STATE = ("z1_0", "first", "V_M", "beta_j", "z1_M")
 V_EPS = 0.1  # m/s: below this slip is reported as 0 (never used for control: cut-out is higher)
 
 
@@ -75,11 +77,16 @@ class SlipController:
             check_controller_config(config)
         if not wheel_radius > 0.0:
             raise ValueError(f"wheel_radius = {wheel_radius!r} must be > 0")
-        self.config = config
         self.wheel = wheel
-        self.dt = float(dt if dt is not None else config.dt)
         self.r = float(wheel_radius)
-        w = config.wheel(wheel)
+        self._configure(config, dt)
+        self.reset()
+
+    def _configure(self, config: ControllerConfig, dt: float | None = None) -> None:
+        """Everything the parameters determine; the controller's state is left alone."""
+        self.config = config
+        self.dt = float(dt if dt is not None else config.dt)
+        w = config.wheel(self.wheel)
         self.T_max = float(w.T_max)
         n = config.n_regions
         self.V = [float(x) for x in w.V]
@@ -106,7 +113,31 @@ class SlipController:
         self.release_step = float(config.release_rate) * self.dt
         self.step_thr = float(config.setpoint_step)
         self.hold_time = float(config.invalid_hold_time)
-        self.reset()
+
+    def retune(self, config: ControllerConfig) -> None:
+        """Take new parameters at the next sample without a bump (a live ``set_parameters``).
+
+        The torque integrator, mode, phase, region, z_max and the differentiator's state
+        carry over; gains, bounds, cut-out and fail-safe settings are replaced. The control
+        period and the controller kind must stay (they are read-only parameters).
+        """
+        check_controller_config(config)
+        if config.controller != self.config.controller or config.dt != self.config.dt:
+            raise ValueError("retune: controller and dt cannot change on a running controller")
+        old, diff, ext, outer, partition = (self.config, self.diff, self.ext, self.outer,
+                                            self.partition)
+        self._configure(config, self.dt)
+        self.T = min(self.T, self.T_max)
+        for name in ("zeta", "nu1", "z2_hat", "initialised"):
+            setattr(self.diff, name, getattr(diff, name))
+        self.ext = ext
+        if (old.partition, old.speed_bands, old.speed_band_hysteresis, old.boxes_z1,
+                old.boxes_z2) == (config.partition, config.speed_bands,
+                                  config.speed_band_hysteresis, config.boxes_z1,
+                                  config.boxes_z2):
+            self.partition = partition  # same regions: keep the band/box memory
+        for name in OUTER_STATE:
+            setattr(self.outer, name, getattr(outer, name))
 
     def reset(self, torque: float = 0.0) -> None:
         """Back to the state before the first sample (IDLE), torque integrator at `torque`."""

@@ -153,7 +153,9 @@ def sosm_violations(alpha_star: float, V: float, G1: float, G2: float, F: float,
                  + ("]" if ratio > 1.0 else ")"))]
     vmin = v_min(alpha_star, G1, G2, F)
     if not V > vmin:
-        return [("V", V, f"violates {eq}: V > max(F/(alpha* G1), 4F/(3G1 - alpha* G2)) = {vmin:.6g}")]
+        rule = ("V > max(F/(alpha* G1), 4F/(3G1 - alpha* G2))" if eq == "(4)" else
+                "V_i > max(F_i/(alpha*_i G1_i), 4F_i/(3G1_i - alpha*_i G2_i))")
+        return [("V", V, f"violates {eq}: {rule} = {vmin:.6g}")]
     return []
 
 

@@ -27,6 +27,7 @@ invalid samples do the same through the law itself. Good samples clear it.
 from __future__ import annotations
 
 import sys
+from array import array
 
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor,
@@ -155,7 +156,9 @@ class SlipControllerNode(Node):
     def _config_from_parameters(self, changes: dict) -> ControllerConfig:
         values = {spec.name: self.get_parameter(spec.name).value for spec in PARAMETERS}
         values.update(changes)
-        return config_from_parameters(values)
+        # rclpy hands double arrays over as array('d'): the core takes plain sequences
+        return config_from_parameters({k: list(v) if isinstance(v, array) else v
+                                       for k, v in values.items()})
 
     def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
         gain_names = {spec.name for spec in PARAMETERS}
@@ -226,6 +229,8 @@ class SlipControllerNode(Node):
         cmd.torque = out.torque
         cmd.mode = out.mode
         self.cmd_pub.publish(cmd)
+        if not self.state_pub.get_subscription_count():
+            return  # nobody watches the internals: skip serialising them
         st = self._state
         st.header.stamp = stamp
         st.sample = sample

@@ -19,19 +19,29 @@ from moto_brake_sim import ros_env
 
 
 class ExitRequest:
-    """Shared flag: a signal or a node asks the spin loop to stop with an exit code."""
+    """A signal or a node asks the spin loop to stop with an exit code.
+
+    The loop spins ``spin_until_future_complete`` on ``future`` in slices, so a node's
+    request (from a callback) ends it at once, and a signal (whose Python handler runs
+    when the executor next returns to Python) within one slice.
+    """
 
     def __init__(self) -> None:
+        from rclpy.task import Future
+
         self.code: int | None = None
+        self.future = Future()
 
     def request(self, code: int = 0) -> None:
         if self.code is None:
             self.code = code
+            self.future.set_result(code)
 
 
-def spin(executor, exit_request: ExitRequest, slice_s: float = 0.1) -> int:
+def spin(executor, exit_request: ExitRequest, slice_s: float = 0.2) -> int:
+    # EventsExecutor: spin_until_future_complete without timeout_sec never returns.
     while exit_request.code is None:
-        executor.spin_once(timeout_sec=slice_s)
+        executor.spin_until_future_complete(exit_request.future, timeout_sec=slice_s)
     return exit_request.code
 
 

@@ -208,7 +208,9 @@ class SimulatorNode(Node):
         k = sample.k
         stamp = _stamp(sample.t)
         ws, vs, truth, setpoints, clock = self._msgs
-        if self.publish_clock:
+        # Topics nobody listens to are not serialised: ground truth and /clock cost as much
+        # as the physics step when nobody records them.
+        if self.publish_clock and self.clock_pub.get_subscription_count():
             clock.clock = stamp
             self.clock_pub.publish(clock)
         if self.publish_setpoints:
@@ -218,8 +220,9 @@ class SimulatorNode(Node):
                 msg.sample = k
                 msg.slip = value
                 self.setpoint_pubs[i].publish(msg)
-        self._fill_truth(truth, stamp, k)
-        self.truth_pub.publish(truth)
+        if self.truth_pub.get_subscription_count():
+            self._fill_truth(truth, stamp, k)
+            self.truth_pub.publish(truth)
         vs.header.stamp = stamp
         vs.sample = k
         vs.speed = sample.v

@@ -1,0 +1,166 @@
+"""ROS graph speed: lockstep real-time factor (one process, three processes) and the
+realtime mode's tick jitter, command latency and missed ticks at 1 kHz. JSON on stdout.
+
+    source env.sh && python bench/ros_speed.py [--scenario paper_steps] [--json FILE]
+
+Targets (issue 5, this 2-core machine): lockstep >= 8x real time in one process and
+>= 2x across processes; realtime at 1 kHz with <= 0.5 % missed ticks and command latency
+p99 <= 1 ms.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+from moto_brake_sim import ros_env
+
+ros_env.prepare()
+os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
+
+import rclpy  # noqa: E402
+from rclpy.context import Context  # noqa: E402
+from rclpy.experimental import EventsExecutor  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
+
+from moto_brake_msgs.msg import SimulatorStatus  # noqa: E402
+from moto_brake_eval.launch import ros_arguments  # noqa: E402
+from moto_brake_eval.nodes.graph import compose  # noqa: E402
+from moto_brake_eval.processes import ProcessGroup  # noqa: E402
+from moto_brake_sim.nodes.qos import status_qos  # noqa: E402
+
+DONE = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
+
+
+def _context():
+    context = Context()
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    return context
+
+
+def _spin_until(executor, predicate, timeout):
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise TimeoutError("bench run did not finish")
+        executor.spin_once(timeout_sec=0.05)
+
+
+def in_process(scenario: str, controller: str, mode: str) -> dict:
+    """Simulator + both controllers in one EventsExecutor; figures from the final status."""
+    context = _context()
+    nodes = compose(context, scenario, controller, mode=mode,
+                    simulator_overrides=[Parameter("autostart", value=False)])
+    sim = nodes[0]
+    executor = EventsExecutor(context=context)
+    for n in nodes:
+        executor.add_node(n)
+    try:
+        _spin_until(executor, sim.graph_ready, 20)
+        import gc
+
+        gc.collect()
+        gc.freeze()
+        cpu0, wall0 = time.process_time(), time.monotonic()
+        sim.start()
+        _spin_until(executor, lambda: sim.state in DONE, 600)
+        cpu, wall = time.process_time() - cpu0, time.monotonic() - wall0
+        status = sim.status()
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        for n in nodes:
+            n.destroy_node()
+        context.try_shutdown()
+    return _figures(status, wall, {"bench": cpu / wall * 100.0})
+
+
+def _cpu_seconds(pid: int) -> float:
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return float("nan")
+
+
+def across_processes(scenario: str, controller: str) -> dict:
+    """The three executables as processes, lockstep; the bench only watches the status."""
+    group = ProcessGroup()
+    for wheel in ("front", "rear"):
+        group.start_node(f"controller_{wheel}", "moto_brake_control", "slip_controller",
+                         ros_arguments("/moto", f"slip_controller_{wheel}", {
+                             "wheel": wheel, "config": controller, "use_sim_time": True}))
+    sim = group.start_node("simulator", "moto_brake_sim", "simulator",
+                           ros_arguments("/moto", "simulator", {"scenario": scenario}))
+    context = _context()
+    node = Node("ros_speed_bench", context=context)
+    statuses = []
+    node.create_subscription(SimulatorStatus, "/moto/status", statuses.append, status_qos())
+    executor = EventsExecutor(context=context)
+    executor.add_node(node)
+    cpu = {}
+    try:
+        _spin_until(executor, lambda: statuses and statuses[-1].state == 1, 60)
+        wall0 = time.monotonic()
+        cpu0 = {p.name: _cpu_seconds(p.popen.pid) for p in group.processes}
+        _spin_until(executor, lambda: statuses[-1].state in DONE, 600)
+        wall = time.monotonic() - wall0
+        cpu = {p.name: (_cpu_seconds(p.popen.pid) - cpu0[p.name]) / wall * 100.0
+               for p in group.processes}
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        context.try_shutdown()
+        group.stop_all()
+    return _figures(statuses[-1], wall, cpu)
+
+
+def _figures(status, wall: float, cpu: dict) -> dict:
+    samples = max(1, status.sample)
+    return {
+        "state": ("waiting", "running", "finished", "failed")[status.state],
+        "sim_time_s": round(status.sim_time, 4),
+        "wall_time_s": round(wall, 3),
+        "realtime_factor": round(status.sim_time / wall, 2) if wall > 0 else None,
+        "samples": status.sample,
+        "missed_front": status.missed_front,
+        "missed_rear": status.missed_rear,
+        "missed_ticks": status.missed_ticks,
+        "missed_ticks_percent": round(100.0 * status.missed_ticks / samples, 3),
+        "tick_jitter_p50_ms": round(status.tick_jitter_p50 * 1e3, 4),
+        "tick_jitter_p99_ms": round(status.tick_jitter_p99 * 1e3, 4),
+        "latency_p50_ms": round(status.latency_p50 * 1e3, 4),
+        "latency_p99_ms": round(status.latency_p99 * 1e3, 4),
+        "cpu_percent": {k: round(v, 1) for k, v in cpu.items()},
+    }
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scenario", default="paper_steps")
+    parser.add_argument("--realtime-scenario", default="emergency_dry_asphalt")
+    parser.add_argument("--controller", default="fs_sosm")
+    parser.add_argument("--json", type=Path)
+    args = parser.parse_args()
+    report = {
+        "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0]},
+        "lockstep_one_process": in_process(args.scenario, args.controller, "lockstep"),
+        "lockstep_three_processes": across_processes(args.scenario, args.controller),
+        "realtime_1khz": in_process(args.realtime_scenario, args.controller, "realtime"),
+        "targets": {"lockstep_one_process_rtf": 8.0, "lockstep_three_processes_rtf": 2.0,
+                    "realtime_missed_ticks_percent_max": 0.5, "realtime_latency_p99_ms_max": 1.0},
+    }
+    text = json.dumps(report, indent=2)
+    print(text)
+    if args.json:
+        args.json.write_text(text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,164 @@
+"""The player republishes a bag with its timing: --rate, --loop, --topics, --clock,
+--remap, --start-offset, each checked on what a subscriber in this process receives."""
+import signal
+import time
+
+import pytest
+
+from bag_test_utils import ROOT, drain, write_bag
+from harness import spin_until
+
+BASE_NS = 1_700_000_000 * 10**9  # bag time of the first message: easy to recognise
+N = 101                          # wheel speeds at 100 Hz: 1.0 s of bag time
+WHEELS, SPEED, RENAMED = "/moto/wheel_speeds", "/moto/vehicle_speed", "/moto/renamed"
+
+
+def _messages(with_clock: bool):
+    from builtin_interfaces.msg import Time
+    from moto_brake_msgs.msg import VehicleSpeed, WheelSpeeds
+    from rosgraph_msgs.msg import Clock
+
+    for k in range(N):
+        stamp = BASE_NS + k * 10_000_000
+        yield WHEELS, WheelSpeeds(sample=k, front=float(k)), stamp
+        if k % 2 == 0:
+            yield SPEED, VehicleSpeed(sample=k, speed=30.0 - k * 0.1), stamp + 1000
+        if with_clock:  # a simulator's /clock: sim time k * 10 ms
+            yield "/clock", Clock(clock=Time(sec=0, nanosec=k * 10_000_000)), stamp + 2000
+
+
+@pytest.fixture(scope="module")
+def bags(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("player_bags")
+    return {"plain": write_bag(tmp / "plain", _messages(False)),
+            "with_clock": write_bag(tmp / "with_clock", _messages(True))}
+
+
+class Listener:
+    """Subscriptions of one test, recording (monotonic receive time, message)."""
+
+    def __init__(self, node, topics):
+        from moto_brake_msgs.msg import VehicleSpeed, WheelSpeeds
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from rosgraph_msgs.msg import Clock
+
+        types = {WHEELS: WheelSpeeds, SPEED: VehicleSpeed, RENAMED: WheelSpeeds,
+                 "/clock": Clock}
+        self.got = {t: [] for t in topics}
+        self.all = []
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        for topic in topics:
+            node.create_subscription(types[topic], topic,
+                                     lambda m, t=topic: self._on(t, m), qos)
+
+    def _on(self, topic, msg):
+        item = (time.monotonic(), msg)
+        self.got[topic].append(item)
+        self.all.append(item)
+
+
+def _play(processes, executor, listener, args, via_cli=False, until=None):
+    """Run the player to its end (or until ``until()``, then SIGINT); return (code, log)."""
+    argv = [*map(str, args), "--wait-for-subscribers", "20"]
+    if via_cli:
+        proc = processes.start("play", [str(ROOT / "bin" / "moto-brake"), "play", *argv])
+    else:
+        proc = processes.start_node("player", "moto_brake_eval", "player", argv)
+    if until is not None:
+        spin_until(executor, until, 30.0, "enough republished messages")
+        proc.popen.send_signal(signal.SIGINT)
+    spin_until(executor, lambda: not proc.running, 30.0, "the player to finish")
+    drain(executor, listener.all)
+    return proc.popen.returncode, proc.log()
+
+
+@pytest.fixture
+def node(rclpy_context, executor):
+    import rclpy
+
+    node = rclpy.create_node("player_test", context=rclpy_context)
+    executor.add_node(node)
+    return node
+
+
+def test_rate_2_takes_half_the_time(bags, processes, executor, node):
+    listener = Listener(node, [WHEELS, SPEED])
+    code, log = _play(processes, executor, listener, [bags["plain"], "--rate", "2"])
+    assert code == 0, log
+    received = listener.got[WHEELS]
+    assert [m.sample for _, m in received] == list(range(N)), log
+    assert len(listener.got[SPEED]) == (N + 1) // 2
+    span = received[-1][0] - received[0][0]
+    recorded = (N - 1) * 0.010
+    assert span == pytest.approx(recorded / 2, abs=0.08), f"span {span:.3f} s at rate 2"
+
+
+def test_topics_filter_and_remap_via_the_cli(bags, processes, executor, node):
+    listener = Listener(node, [WHEELS, SPEED, RENAMED])
+    code, log = _play(processes, executor, listener,
+                      [bags["plain"], "--topics", WHEELS, "--remap", f"{WHEELS}:={RENAMED}",
+                       "--rate", "4"], via_cli=True)
+    assert code == 0, log
+    assert len(listener.got[RENAMED]) == N, log
+    assert listener.got[WHEELS] == [] and listener.got[SPEED] == []
+
+
+def test_start_offset_skips_the_beginning(bags, processes, executor, node):
+    listener = Listener(node, [WHEELS])
+    code, log = _play(processes, executor, listener,
+                      [bags["plain"], "--start-offset", "0.5", "--rate", "4"])
+    assert code == 0, log
+    assert [m.sample for _, m in listener.got[WHEELS]] == list(range(50, N))
+
+
+def test_loop_repeats_until_sigint(bags, processes, executor, node):
+    listener = Listener(node, [WHEELS])
+    code, log = _play(processes, executor, listener, [bags["plain"], "--loop", "--rate", "8"],
+                      until=lambda: len(listener.got[WHEELS]) >= 2 * N + 10)
+    assert code == 0, log
+    samples = [m.sample for _, m in listener.got[WHEELS]]
+    assert samples[:2 * N] == list(range(N)) * 2
+
+
+def test_clock_gives_use_sim_time_nodes_the_bag_time(bags, processes, executor,
+                                                      rclpy_context):
+    import rclpy
+    from rclpy.parameter import Parameter
+
+    sim = rclpy.create_node("sim_time_node", context=rclpy_context,
+                            parameter_overrides=[Parameter("use_sim_time", value=True)])
+    executor.add_node(sim)
+    seen = []  # (sample, the node's ROS time when the message arrived)
+    listener = Listener(sim, [WHEELS, "/clock"])
+    listener.got[WHEELS] = _Recorder(seen, sim)
+    code, log = _play(processes, executor, listener, [bags["plain"], "--clock", "200"])
+    assert code == 0, log
+    clocks = [m.clock.sec * 10**9 + m.clock.nanosec for _, m in listener.got["/clock"]]
+    end_ns = BASE_NS + (N - 1) * 10_000_000
+    assert len(clocks) > 100  # ~200 Hz over 1 s
+    assert clocks == sorted(clocks) and BASE_NS <= clocks[0] and clocks[-1] <= end_ns + 10**7
+    assert len(seen) == N
+    for sample, now_ns in seen[5:]:
+        # The node's clock follows the bag: within a few clock ticks of the message's time.
+        assert abs(now_ns - (BASE_NS + sample * 10_000_000)) < 30_000_000, (sample, now_ns)
+
+
+class _Recorder(list):
+    """A got-list that also notes the node's sim time at each wheel-speed message."""
+
+    def __init__(self, seen, node):
+        super().__init__()
+        self.seen, self.node = seen, node
+
+    def append(self, item):
+        super().append(item)
+        self.seen.append((item[1].sample, self.node.get_clock().now().nanoseconds))
+
+
+def test_recorded_clock_is_replayed_not_doubled(bags, processes, executor, node):
+    listener = Listener(node, [WHEELS, "/clock"])
+    code, log = _play(processes, executor, listener, [bags["with_clock"], "--clock"])
+    assert code == 0, log
+    assert "replaying it instead" in log
+    clocks = [m.clock.sec * 10**9 + m.clock.nanosec for _, m in listener.got["/clock"]]
+    assert clocks == [k * 10_000_000 for k in range(N)]  # the recorded ones, nothing else
