@@ -32,6 +32,7 @@ from moto_brake_msgs.msg import SimulatorStatus  # noqa: E402
 from moto_brake_eval.launch import ros_arguments  # noqa: E402
 from moto_brake_eval.nodes.graph import compose  # noqa: E402
 from moto_brake_eval.processes import ProcessGroup  # noqa: E402
+from moto_brake_sim.nodes import runner  # noqa: E402
 from moto_brake_sim.nodes.qos import status_qos  # noqa: E402
 
 DONE = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
@@ -68,7 +69,8 @@ def in_process(scenario: str, controller: str, mode: str) -> dict:
         gc.freeze()
         cpu0, wall0 = time.process_time(), time.monotonic()
         sim.start()
-        _spin_until(executor, lambda: sim.state in DONE, 600)
+        if not runner.spin_until(executor, lambda: sim.state in DONE, 600, nodes=nodes):
+            raise TimeoutError("bench run did not finish")
         cpu, wall = time.process_time() - cpu0, time.monotonic() - wall0
         status = sim.status()
     finally:
@@ -87,15 +89,17 @@ def _cpu_seconds(pid: int) -> float:
         return float("nan")
 
 
-def across_processes(scenario: str, controller: str) -> dict:
-    """The three executables as processes, lockstep; the bench only watches the status."""
+def across_processes(scenario: str, controller: str, mode: str = "lockstep") -> dict:
+    """The three executables as processes; the bench only watches the status."""
     group = ProcessGroup()
     for wheel in ("front", "rear"):
         group.start_node(f"controller_{wheel}", "moto_brake_control", "slip_controller",
                          ros_arguments("/moto", f"slip_controller_{wheel}", {
-                             "wheel": wheel, "config": controller, "use_sim_time": True}))
-    sim = group.start_node("simulator", "moto_brake_sim", "simulator",
-                           ros_arguments("/moto", "simulator", {"scenario": scenario}))
+                             "wheel": wheel, "config": controller,
+                             "use_sim_time": mode == "lockstep"}))
+    group.start_node("simulator", "moto_brake_sim", "simulator",
+                           ros_arguments("/moto", "simulator", {"scenario": scenario,
+                                                                "mode": mode}))
     context = _context()
     node = Node("ros_speed_bench", context=context)
     statuses = []
@@ -151,7 +155,10 @@ def main() -> int:
         "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0]},
         "lockstep_one_process": in_process(args.scenario, args.controller, "lockstep"),
         "lockstep_three_processes": across_processes(args.scenario, args.controller),
-        "realtime_1khz": in_process(args.realtime_scenario, args.controller, "realtime"),
+        "realtime_1khz_one_process": in_process(args.realtime_scenario, args.controller,
+                                                "realtime"),
+        "realtime_1khz_three_processes": across_processes(args.realtime_scenario,
+                                                          args.controller, "realtime"),
         "targets": {"lockstep_one_process_rtf": 8.0, "lockstep_three_processes_rtf": 2.0,
                     "realtime_missed_ticks_percent_max": 0.5, "realtime_latency_p99_ms_max": 1.0},
     }

@@ -104,7 +104,7 @@ def test_topics_filter_and_remap_via_the_cli(bags, processes, executor, node):
 
 
 def test_start_offset_skips_the_beginning(bags, processes, executor, node):
-    listener = Listener(node, [WHEELS])
+    listener = Listener(node, [WHEELS, SPEED])  # --wait-for-subscribers: all topics
     code, log = _play(processes, executor, listener,
                       [bags["plain"], "--start-offset", "0.5", "--rate", "4"])
     assert code == 0, log
@@ -112,7 +112,7 @@ def test_start_offset_skips_the_beginning(bags, processes, executor, node):
 
 
 def test_loop_repeats_until_sigint(bags, processes, executor, node):
-    listener = Listener(node, [WHEELS])
+    listener = Listener(node, [WHEELS, SPEED])
     code, log = _play(processes, executor, listener, [bags["plain"], "--loop", "--rate", "8"],
                       until=lambda: len(listener.got[WHEELS]) >= 2 * N + 10)
     assert code == 0, log
@@ -129,7 +129,7 @@ def test_clock_gives_use_sim_time_nodes_the_bag_time(bags, processes, executor,
                             parameter_overrides=[Parameter("use_sim_time", value=True)])
     executor.add_node(sim)
     seen = []  # (sample, the node's ROS time when the message arrived)
-    listener = Listener(sim, [WHEELS, "/clock"])
+    listener = Listener(sim, [WHEELS, SPEED, "/clock"])
     listener.got[WHEELS] = _Recorder(seen, sim)
     code, log = _play(processes, executor, listener, [bags["plain"], "--clock", "200"])
     assert code == 0, log
@@ -156,7 +156,7 @@ class _Recorder(list):
 
 
 def test_recorded_clock_is_replayed_not_doubled(bags, processes, executor, node):
-    listener = Listener(node, [WHEELS, "/clock"])
+    listener = Listener(node, [WHEELS, SPEED, "/clock"])
     code, log = _play(processes, executor, listener, [bags["with_clock"], "--clock"])
     assert code == 0, log
     assert "replaying it instead" in log

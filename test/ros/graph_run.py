@@ -6,11 +6,10 @@ nodes in one EventsExecutor (the ``graph`` executable's composition).
 """
 from __future__ import annotations
 
-import time
-
 from moto_brake_msgs.msg import SimulatorStatus, SlipControllerState, VehicleState
 
 from moto_brake_eval.records import by_sample, record_from_messages
+from moto_brake_sim.nodes import runner
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 
 DONE = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
@@ -45,9 +44,7 @@ class Collector:
                                     by_sample(self.rear), dt, **meta)
 
 
-def spin_until(executor, predicate, timeout: float, what: str) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise TimeoutError(f"timed out after {timeout:.0f} s waiting for {what}")
-        executor.spin_once(timeout_sec=0.05)
+def spin_until(executor, predicate, timeout: float, what: str, nodes=()) -> None:
+    """The nodes' own spin loop (it serves the realtime simulator's wall deadlines)."""
+    if not runner.spin_until(executor, predicate, timeout, nodes=nodes):
+        raise TimeoutError(f"timed out after {timeout:.0f} s waiting for {what}")

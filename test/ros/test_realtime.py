@@ -22,7 +22,7 @@ def test_realtime_emergency_stop_without_wheel_lock(rclpy_context):
         spin_until(executor, lambda: collector.matched() and sim.graph_ready(), 20, "matching")
         sim.start()
         wall0 = time.monotonic()
-        spin_until(executor, collector.finished, 60, "the stop")
+        spin_until(executor, collector.finished, 60, "the stop", nodes=nodes)
         wall = time.monotonic() - wall0
     finally:
         executor.shutdown(timeout_sec=1.0)

@@ -19,7 +19,8 @@ WHEELS = ("front", "rear")
 # Topics of one run, relative to the namespace (plus /clock): what a recorder must hold.
 RUN_TOPICS = ("wheel_speeds", "vehicle_speed", "vehicle_state", "slip_setpoint/front",
               "slip_setpoint/rear", "brake_torque/front", "brake_torque/rear",
-              "controller_state/front", "controller_state/rear", "status")
+              "controller_state/front", "controller_state/rear", "controller_config/front",
+              "controller_config/rear", "status")
 
 
 class LaunchError(RuntimeError):

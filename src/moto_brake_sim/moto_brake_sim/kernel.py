@@ -23,14 +23,16 @@ PARAM_NAMES = ("t1f", "t2f", "t3f", "t1r", "t2r", "t3r", "m", "g", "h", "lf", "l
                "Wf", "Wr", "mg", "inv_m", "rf", "rr", "inv_Jf", "inv_Jr", "inv_sf",
                "inv_sr", "kf", "cf", "kr", "cr", "inv_I", "kh", "cd", "v_eps", "v_stop",
                "v_cut", "stiff", "tau", "inv_v_eps", "aff", "afr", "afx", "arf", "arr",
-               "arx")
+               "arx", "sw_free", "kr_cr")
 
 
-def _rhs(k: str, pitch: bool, relax: bool, drag: bool) -> list[str]:
+def _rhs(k: str, pitch: bool, relax: bool, drag: bool, air: bool = False) -> list[str]:
     """Right-hand side at stage ``k``: inputs ``v{k}, wf{k}, ...``, outputs ``dv{k}, ...``.
 
     (24) Burckhardt with odd continuation; (25) or pitch-heave loads, clipped at 0;
     (21) or relaxation; (20) wheels with the locked-wheel (static friction) rule.
+    ``air``: the rear wheel is off the road; it carries load only where the body has
+    come back down to it (``dr >= swr``, ``swr`` the wheel's own suspension compression).
     """
     L = [
         f"iv = 1.0 / v{k} if v{k} > v_eps else inv_v_eps",
@@ -48,11 +50,16 @@ def _rhs(k: str, pitch: bool, relax: bool, drag: bool) -> list[str]:
     if pitch:
         L += [  # spring-damper forces from the suspension compressions df, dr
             f"Fzf{k} = Wf + kf * df{k} + cf * dfd{k}",
-            f"Fzr{k} = Wr + kr * dr{k} + cr * drd{k}",
             # the road pushes, never pulls: a negative load is a wheel in the air
             f"if Fzf{k} < 0.0:", f"    Fzf{k} = 0.0",
-            f"if Fzr{k} < 0.0:", f"    Fzr{k} = 0.0",
         ]
+        if air:
+            L += [f"if dr{k} < swr{k}:", f"    Fzr{k} = 0.0",
+                  "else:", f"    Fzr{k} = Wr + kr * dr{k} + cr * drd{k}",
+                  f"    if Fzr{k} < 0.0:", f"        Fzr{k} = 0.0"]
+        else:
+            L += [f"Fzr{k} = Wr + kr * dr{k} + cr * drd{k}",
+                  f"if Fzr{k} < 0.0:", f"    Fzr{k} = 0.0"]
         if not relax:
             L += [f"Fxf{k} = Fzf{k} * muf{k}", f"Fxr{k} = Fzr{k} * mur{k}"]
     elif relax:
@@ -109,7 +116,8 @@ def _states(pitch: bool, relax: bool):
     return s
 
 
-_STAGE1_INPUTS = ("v", "wf", "wr", "Fxf", "Fxr", "df", "dfd", "dr", "drd", "Tbf", "Tbr")
+_STAGE1_INPUTS = ("v", "wf", "wr", "Fxf", "Fxr", "df", "dfd", "dr", "drd", "Tbf", "Tbr",
+                  "swr")
 
 
 def _stage1(line: str, pitch: bool, relax: bool) -> str:
@@ -126,22 +134,28 @@ def _indent(lines, n):
     return [" " * n + ln for ln in lines]
 
 
-def _step_lines(pitch: bool, relax: bool, drag: bool) -> list[str]:
-    """One RK4 step of size ``hs`` with actuator factors ``eh, e1`` and commands ``af, ar``."""
-    S = _states(pitch, relax)
-    L = ["h2 = 0.5 * hs",
+def _step_lines(pitch: bool, relax: bool, drag: bool, air: bool = False) -> list[str]:
+    """One RK4 step of size ``hs`` (``h2 = hs/2``, ``h6 = hs/6`` set by the caller) with
+    actuator factors ``eh, e1`` and commands ``af, ar``.
 
-         "Tbf2 = Tbf3 = af + (Tbf - af) * eh", "Tbr2 = Tbr3 = ar + (Tbr - ar) * eh",
+    ``air``: the rear wheel is off the ground (see :func:`_rhs`); the massless rear
+    wheel's suspension compression ``swr`` relaxes exactly, ``kr swr + cr swr' = -Wr``
+    (factors ``ekh, ek1``), and the step ends by checking for touch-down.
+    """
+    S = _states(pitch, relax)
+    L = ["Tbf2 = Tbf3 = af + (Tbf - af) * eh", "Tbr2 = Tbr3 = ar + (Tbr - ar) * eh",
          "Tbf4 = af + (Tbf - af) * e1", "Tbr4 = ar + (Tbr - ar) * e1"]
+    if air:
+        L += ["swr2 = swr3 = sw_free + (swr - sw_free) * ekh",
+              "swr4 = sw_free + (swr - sw_free) * ek1"]
     # stage 1 reads the state itself: rename instead of copying
-    L += [_stage1(ln, pitch, relax) for ln in _rhs("1", pitch, relax, drag)]
+    L += [_stage1(ln, pitch, relax) for ln in _rhs("1", pitch, relax, drag, air)]
     for k, prev, hh in (("2", "1", "h2"), ("3", "2", "h2"), ("4", "3", "hs")):
         for s, d in S:
             # a state whose derivative is another state (z' = zd) reads that stage value
             line = f"{s}{k} = {s} + {hh} * {d}{prev}"
             L.append(_stage1(line, pitch, relax) if prev == "1" else line)
-        L += _rhs(k, pitch, relax, drag)
-    L.append("h6 = hs / 6.0")
+        L += _rhs(k, pitch, relax, drag, air)
     L.append("x += h6 * (v + 2.0 * (v2 + v3) + v4)")
     L.append("E += h6 * (P1 + 2.0 * (P2 + P3) + P4)")
     # wheel angles only feed tone-ring sensors: the trapezoid rule is plenty
@@ -159,27 +173,51 @@ def _step_lines(pitch: bool, relax: bool, drag: bool) -> list[str]:
           "    v = wf = wr = 0.0"]
     if relax:
         L += ["    Fxf = Fxr = 0.0"]
-    L += ["if Fzr1 == 0.0:", "    lifted = True"]
+    if air:
+        # the wheel cannot be below the road: once the body comes down to it, it rides on
+        # the road; the load comes back when the spring-damper pushes (touch-down)
+        L += ["swr = swr4",
+              "if dr >= swr:",
+              "    swr = dr",
+              "    if Wr + kr * dr + cr * drd > 0.0:",
+              "        touch = True"]
+    else:
+        L += ["if Fzr1 == 0.0:", "    lifted = True"]
     return L
 
 
-def source(pitch: bool, relax: bool, drag: bool, delay: bool = False) -> str:
-    """Python source of ``make(params) -> (run, outputs)`` for one model variant."""
-    step = _step_lines(pitch, relax, drag)
+def source(pitch: bool, relax: bool, drag: bool, delay: bool = False,
+           air: bool = False) -> str:
+    """Python source of ``make(params) -> (run, outputs)`` for one model variant.
+
+    ``air`` (pitch model only): the variant used while the rear wheel is off the ground;
+    its ``run`` takes and returns the rear wheel's suspension compression ``swr`` and
+    returns as soon as the rear touches down. The ground variant returns as soon as the
+    rear lifts (pitch model), so :class:`~moto_brake_sim.model.MotorcycleModel` switches.
+    """
+    if air and not pitch:
+        raise ValueError("the airborne variant needs the pitch model")
+    step = _step_lines(pitch, relax, drag, air)
+    sw = ", swr" if air else ""
     L = ["def make(" + ", ".join(PARAM_NAMES) + "):",
-         "    exp = _exp",
-         "    def run(n, k0, hs, eh, e1, Tcf, Tcr, delay, y, Tb, flags, ev, x_switch):",
+         f"    def run(n, k0, hs0, eh0, e10, Tcf, Tcr, delay, y, Tb, flags, ev, x_switch{sw}):",
+         "        exp = _exp",
+         "        hs = hs0; eh = eh0; e1 = e10",
+         "        h2 = h20 = 0.5 * hs0", "        h6 = h60 = hs0 / 6.0",
          "        v, x, wf, wr, Fxf, Fxr, df, dfd, dr, drd, phf, phr, E = y",
          "        Tbf, Tbr = Tb",
          "        lockf, lockr, lift, stopped, cut = flags",
          "        af = Tcf", "        ar = Tcr",
-         "        i = 0",
-         "        for i in range(1, n + 1):",
-         "            if delay is not None:",
-         "                delay.append((Tcf, Tcr))",
-         "                af, ar = delay.popleft()",
-         "            t_now = (k0 + i) * hs0",
-         "            lifted = False"]
+         "        i = 0"]
+    if air:
+        L += ["        ekh = ekh0 = exp(-0.5 * hs0 * kr_cr)", "        ek1 = ek10 = exp(-hs0 * kr_cr)",
+              "        touch = False"]
+    L += ["        for i in range(1, n + 1):"]
+    if delay:
+        L += ["            delay.append((Tcf, Tcr))",
+              "            af, ar = delay.popleft()"]
+    if not air:
+        L += ["            lifted = False"]
     if relax:
         L += _indent(step, 12)
     else:
@@ -189,15 +227,33 @@ def source(pitch: bool, relax: bool, drag: bool, delay: bool = False) -> str:
               "            if stiff * hs0 > RK4_STIFF_LIMIT * vd:",
               "                sub = min(MAX_SUBSTEPS, int(stiff * hs0 / (RK4_STIFF_LIMIT * vd)) + 1)",
               "                hs = hs0 / sub",
-              "                eh = _exp(-0.5 * hs / tau)",
-              "                e1 = _exp(-hs / tau)",
-              "            for _j in range(sub):"]
+              "                h2 = 0.5 * hs",
+              "                h6 = hs / 6.0",
+              "                eh = exp(-0.5 * hs / tau)",
+              "                e1 = exp(-hs / tau)"]
+        if air:
+            L += ["                ekh = exp(-0.5 * hs * kr_cr)",
+                  "                ek1 = exp(-hs * kr_cr)"]
+        L += ["            for _j in range(sub):"]
         L += _indent(step, 16)
-        L += ["            hs = hs0", "            eh = eh0", "            e1 = e10"]
-    L += _indent([
-        "if lifted != lift:",
-        "    lift = lifted",
-        "    ev.append(_Event((k0 + i - 1) * hs0, 'lift_start' if lift else 'lift_end', None))",
+        L += ["            if sub > 1:",
+              "                hs = hs0", "                h2 = h20", "                h6 = h60",
+              "                eh = eh0", "                e1 = e10"]
+        if air:
+            L += ["                ekh = ekh0", "                ek1 = ek10"]
+    if air:
+        ev_lift = [
+            "if touch:",
+            "    lift = False",
+            "    ev.append(_Event((k0 + i) * hs0, 'lift_end', None))"]
+    else:
+        ev_lift = [
+            "if lifted != lift:",
+            "    lift = lifted",
+            "    ev.append(_Event((k0 + i - 1) * hs0, 'lift_start' if lift else 'lift_end', None))"]
+        if pitch:
+            ev_lift += ["    if lift:", "        lift_break = True"]
+    L += _indent(ev_lift + [
         "if (wf == 0.0) != lockf:",
         "    lockf = not lockf",
         "    ev.append(_Event((k0 + i) * hs0, 'lock_start' if lockf else 'lock_end', 'front'))",
@@ -213,33 +269,61 @@ def source(pitch: bool, relax: bool, drag: bool, delay: bool = False) -> str:
         "if x >= x_switch:",
         "    break",
     ], 12)
-    L += ["        return (i, [v, x, wf, wr, Fxf, Fxr, df, dfd, dr, drd, phf, phr, E], [Tbf, Tbr],",
-          "                [lockf, lockr, lift, stopped, cut])"]
-    # run() is entered with hs == hs0; keep the nominal step for time stamps
-    L[2] = "    def run(n, k0, hs0, eh0, e10, Tcf, Tcr, delay, y, Tb, flags, ev, x_switch):"
-    L.insert(3, "        hs = hs0; eh = eh0; e1 = e10")
-    out = ["    def outputs(y, Tb):",
+    if air:
+        L += ["            if touch:", "                break"]
+    elif pitch:
+        # the rear left the road: hand over to the airborne variant
+        L += ["            if lift_break:", "                break"]
+        L.insert(L.index("            lifted = False") + 1, "            lift_break = False")
+    ret = ["        return (i, [v, x, wf, wr, Fxf, Fxr, df, dfd, dr, drd, phf, phr, E], [Tbf, Tbr],",
+           "                [lockf, lockr, lift, stopped, cut]" + (", swr)" if air else ")")]
+    L += ret
+    out = [f"    def outputs(y, Tb, swr=None):",
+           "        exp = _exp",
            "        v1, x1, wf1, wr1, Fxf1, Fxr1, df1, dfd1, dr1, drd1 = y[:10]",
            "        Tbf1, Tbr1 = Tb"]
-    out += _indent(_rhs("1", pitch, relax, drag), 8)
+    if air:
+        out += ["        swr1 = swr"]
+    out += _indent(_rhs("1", pitch, relax, drag, air), 8)
     out += ["        return (dv1, Fxf1, Fxr1, Fzf1, Fzr1, sf1, sr1, muf1, mur1)"]
     L += out
     L += ["    return run, outputs"]
     return "\n".join(L) + "\n"
 
 
-@lru_cache(maxsize=None)
-def _maker(pitch: bool, relax: bool, drag: bool, delay: bool):
+def _literal(value: float) -> str:
+    """Exact source text of a float (``repr`` round-trips), parenthesised."""
+    return "(" + repr(float(value)) + ")"
+
+
+@lru_cache(maxsize=256)
+def _compiled(pitch: bool, relax: bool, drag: bool, delay: bool, air: bool, values: tuple):
+    """``(run, outputs)`` with every parameter written into the code as a literal.
+
+    Constants in the code are ``LOAD_CONST`` (no cell or global look-up) and the value
+    is the exact same double, so the arithmetic is bit-for-bit that of named constants.
+    Non-finite values (e.g. ``kr_cr = inf`` without a rear damper) stay names.
+    """
+    import re
     from .model import Event  # late: model imports this module
-    src = source(pitch, relax, drag, delay)
+    src = source(pitch, relax, drag, delay, air)
+    params = dict(zip(PARAM_NAMES, values))
+    lits = {k: _literal(v) for k, v in params.items() if math.isfinite(v)}
+    head, body = src.split("\n", 1)
+    body = re.sub(r"\b(" + "|".join(sorted(lits, key=len, reverse=True)) + r")\b",
+                  lambda mo: lits[mo.group(1)], body)
+    src = "def make():\n" + body
     namespace = {"_exp": math.exp, "_Event": Event, "RK4_STIFF_LIMIT": RK4_STIFF_LIMIT,
                  "MAX_SUBSTEPS": MAX_SUBSTEPS}
-    code = compile(src, f"<moto_brake_sim.kernel pitch={pitch} relax={relax} drag={drag} delay={delay}>",
-                   "exec")
+    namespace.update({k: v for k, v in params.items() if k not in lits})
+    code = compile(src, f"<moto_brake_sim.kernel pitch={pitch} relax={relax} drag={drag} "
+                        f"delay={delay} air={air}>", "exec")
     exec(code, namespace)  # noqa: S102 - our own template, no external input
-    return namespace["make"]
+    return namespace["make"]()
 
 
-def build(params: dict, pitch: bool, relax: bool, drag: bool, delay: bool = False):
+def build(params: dict, pitch: bool, relax: bool, drag: bool, delay: bool = False,
+          air: bool = False):
     """``(run, outputs)`` for the given constants (a dict with every name in PARAM_NAMES)."""
-    return _maker(pitch, relax, drag, delay)(**{k: params[k] for k in PARAM_NAMES})
+    return _compiled(pitch, relax, drag, delay, air,
+                     tuple(float(params[k]) for k in PARAM_NAMES))

@@ -171,6 +171,7 @@ class MotorcycleModel:
         self._events: list[Event] = []
         self._seg_f = self.road_profile.index_at(x0 + veh.l_f)
         self._seg_r = self.road_profile.index_at(x0 - veh.l_r)
+        self._swr = None      # rear wheel's own suspension compression while in the air
         self._build()
         out = self._outputs()
         self._flags = [wf == 0.0, wr == 0.0, out[4] == 0.0, v0 <= self.v_stop,
@@ -181,6 +182,8 @@ class MotorcycleModel:
             self._events.append(Event(0.0, "lock_start", "rear"))
         if self._flags[2]:
             self._events.append(Event(0.0, "lift_start", None))
+            if self.load_transfer == "pitch":
+                self._take_off()
         self._state = self._make_state(out)
         return self._state
 
@@ -221,11 +224,19 @@ class MotorcycleModel:
             kf=veh.k_f, cf=veh.c_f, kr=veh.k_r, cr=veh.c_r, inv_I=1.0 / veh.I_pitch,
             kh=veh.h / veh.wheelbase, cd=veh.drag_coefficient if self.drag else 0.0,
             v_eps=self.v_eps, v_stop=self.v_stop, v_cut=self.cutout_speed, stiff=stiff,
-            tau=self._tau, inv_v_eps=1.0 / self.v_eps, **pitch_coefficients(veh))
+            tau=self._tau, inv_v_eps=1.0 / self.v_eps,
+            # rear wheel in the air (pitch model): massless wheel, k_r swr + c_r swr' = -W_r
+            sw_free=-veh.W_r / veh.k_r,
+            kr_cr=veh.k_r / veh.c_r if veh.c_r > 0.0 else math.inf,
+            **pitch_coefficients(veh))
         self._xsw = self._x_switch()
-        self._run, self._out = kernel.build(params, self.load_transfer == "pitch",
-                                            self.relaxation, self.drag,
-                                            self._delay_steps > 0)
+        pitch = self.load_transfer == "pitch"
+        delay = self._delay_steps > 0
+        self._run_ground, self._out_ground = kernel.build(params, pitch, self.relaxation,
+                                                          self.drag, delay)
+        if pitch:
+            self._run_air, self._out_air = kernel.build(params, pitch, self.relaxation,
+                                                        self.drag, delay, air=True)
 
     # --------------------------------------------------------------- stepping
     def advance(self, T_cmd_f: float, T_cmd_r: float, duration: float) -> VehicleState:
@@ -250,9 +261,18 @@ class MotorcycleModel:
         e1 = math.exp(-hs / self._tau)
         left = n
         while left:
-            done, self._y, self._Tb, self._flags = self._run(
-                left, self._steps, hs, eh, e1, Tcf, Tcr, self._delay, self._y, self._Tb,
-                self._flags, self._events, self._xsw)
+            if self._swr is None:
+                done, self._y, self._Tb, self._flags = self._run_ground(
+                    left, self._steps, hs, eh, e1, Tcf, Tcr, self._delay, self._y, self._Tb,
+                    self._flags, self._events, self._xsw)
+                if self._flags[2] and self.load_transfer == "pitch":
+                    self._take_off()
+            else:
+                done, self._y, self._Tb, self._flags, self._swr = self._run_air(
+                    left, self._steps, hs, eh, e1, Tcf, Tcr, self._delay, self._y, self._Tb,
+                    self._flags, self._events, self._xsw, self._swr)
+                if not self._flags[2]:
+                    self._swr = None          # touch-down: back on the ground
             self._steps += done
             left -= done
             if self._y[1] >= self._xsw:
@@ -267,12 +287,25 @@ class MotorcycleModel:
             names = ("v", "x", "w_f", "w_r", "Fx_f", "Fx_r", "d_f", "d_f_rate", "d_r",
                      "d_r_rate", "phi_f", "phi_r", "E_dissipated", "Tb_f", "Tb_r")
             raise ModelError("state is not finite", self.t, dict(zip(names, vals)))
-        self._state = self._make_state(self._out(self._y, self._Tb))
+        self._state = self._make_state(self._outputs())
         return self._state
+
+    def _take_off(self) -> None:
+        """The rear wheel has left the road (pitch model): start the airborne phase.
+
+        The (massless) rear wheel leaves the road where the body is, ``swr = d_r``, and
+        from then on carries no load until the body comes back down to it; a tyre off
+        the road carries no force, so the relaxed rear force starts again from 0.
+        """
+        self._swr = self._y[8]
+        if self.relaxation:
+            self._y[5] = 0.0
 
     # ---------------------------------------------------------------- outputs
     def _outputs(self):
-        return self._out(self._y, self._Tb)
+        if self._swr is None:
+            return self._out_ground(self._y, self._Tb)
+        return self._out_air(self._y, self._Tb, self._swr)
 
     def _make_state(self, out) -> VehicleState:
         veh = self.vehicle

@@ -35,6 +35,7 @@ from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor,
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from std_msgs.msg import String
 
 from moto_brake_msgs.msg import (BrakeTorqueCommand, SlipControllerState, SlipSetpoint,
                                  VehicleSpeed, WheelSpeeds)
@@ -44,7 +45,8 @@ from moto_brake_control.config import (PARAMETERS, ControllerConfig,
 from moto_brake_control.controller import (CONTROLLER_CODES, FAULT_INVALID, FAULT_STALE,
                                            SlipController)
 from moto_brake_control.sample_sync import SampleAssembler
-from moto_brake_sim.nodes.qos import control_qos
+from moto_brake_control.replay import config_document
+from moto_brake_sim.nodes.qos import control_qos, status_qos
 from moto_brake_sim.nodes.runner import run_nodes
 
 WHEELS = ("front", "rear")
@@ -113,6 +115,10 @@ class SlipControllerNode(Node):
         self.cmd_pub = self.create_publisher(BrakeTorqueCommand, f"brake_torque/{self.wheel}", qos)
         self.state_pub = self.create_publisher(SlipControllerState,
                                                f"controller_state/{self.wheel}", qos)
+        # The effective configuration, latched: a bag of the run then holds what
+        # `moto-brake replay-check` needs to rebuild this controller.
+        self.config_pub = self.create_publisher(String, f"controller_config/{self.wheel}",
+                                                status_qos())
         attr = self.wheel  # WheelSpeeds.front / .rear
         valid_attr = f"{self.wheel}_valid"
         self.create_subscription(
@@ -136,6 +142,8 @@ class SlipControllerNode(Node):
         # costs nothing per sample and still runs when sim time stands still.
         self.create_timer(min(0.01, self.stale_timeout / 2), self._watchdog,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.radius = radius
+        self._publish_config()
         self.get_logger().info(
             f"{self.config.controller} on the {self.wheel} wheel, r = {radius:.3f} m, "
             f"{self.config.n_regions} region(s), dt = {self.core.dt:g} s")
@@ -176,8 +184,13 @@ class SlipControllerNode(Node):
         # first to see the new gains.
         self.core.retune(candidate)
         self.config = candidate
+        self._publish_config()
         self.get_logger().info(f"retuned: {changes}")
         return SetParametersResult(successful=True)
+
+    def _publish_config(self) -> None:
+        self.config_pub.publish(String(data=config_document(self.config, self.wheel,
+                                                            self.radius)))
 
     # ---------------------------------------------------------------- samples
     def _on_input(self, ready, msg) -> None:

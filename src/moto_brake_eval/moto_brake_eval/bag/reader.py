@@ -184,6 +184,8 @@ def read_messages(bag: Path | str, topics: Iterable[str] | None = None,
 
     with _any_reader(bag) as reader:
         conns = _select(reader, topics, Path(bag), need_definitions=True)
+        if not conns:
+            return  # rosbags would read *every* connection for an empty list
         for conn, timestamp, raw in reader.messages(connections=conns, start=start_ns):
             try:
                 message = reader.deserialize(raw, conn.msgtype)
@@ -198,6 +200,8 @@ def read_raw(bag: Path | str, topics: Iterable[str] | None = None,
     """Messages of ``topics`` (default: all) as stored (CDR bytes), time-stamp order."""
     with _any_reader(bag) as reader:
         conns = _select(reader, topics, Path(bag), need_definitions=False)
+        if not conns:
+            return
         for conn, timestamp, raw in reader.messages(connections=conns, start=start_ns):
             yield RawMessage(conn.topic, conn.msgtype, timestamp, bytes(raw),
                              tuple(getattr(conn.ext, "offered_qos_profiles", ()) or ()))

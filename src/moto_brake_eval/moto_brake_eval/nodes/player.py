@@ -104,6 +104,8 @@ class Player:
                 continue
             self.publishers[topic] = node.create_publisher(
                 cls, remaps.get(topic, topic), publisher_qos(qos.get(topic, ())))
+        if not self.publishers:
+            raise BagError(f"{options.bag}: nothing to play (no topic with an installed type)")
         self.clock_publisher = None
         if options.clock:
             if CLOCK_TOPIC in self.publishers:

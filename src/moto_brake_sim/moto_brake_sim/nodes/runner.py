@@ -13,6 +13,7 @@ from __future__ import annotations
 import gc
 import signal
 import sys
+import time
 from typing import Callable, Iterable
 
 from moto_brake_sim import ros_env
@@ -38,11 +39,42 @@ class ExitRequest:
             self.future.set_result(code)
 
 
-def spin(executor, exit_request: ExitRequest, slice_s: float = 0.2) -> int:
-    # EventsExecutor: spin_until_future_complete without timeout_sec never returns.
-    while exit_request.code is None:
-        executor.spin_until_future_complete(exit_request.future, timeout_sec=slice_s)
+def spin(executor, exit_request: ExitRequest, slice_s: float = 0.2, nodes=()) -> int:
+    """Spin until ``exit_request`` is set (see :func:`spin_until`)."""
+    spin_until(executor, lambda: exit_request.code is not None, nodes=nodes,
+               future=exit_request.future, slice_s=slice_s)
     return exit_request.code
+
+
+def spin_until(executor, predicate: Callable[[], bool], timeout: float | None = None,
+               nodes=(), future=None, slice_s: float = 0.05) -> bool:
+    """Spin until ``predicate()``; False on ``timeout``. Serves the nodes' wall deadlines.
+
+    A node with a ``wall_deadline()`` method (the simulator in realtime mode) is woken at
+    that ``time.monotonic()`` instant by this loop itself: a ROS timer's event would queue
+    behind whatever callbacks are pending and reach the 1 kHz loop up to a period late.
+    """
+    deadline_nodes = [n for n in nodes if hasattr(n, "wall_deadline")]
+    end = None if timeout is None else time.monotonic() + timeout
+    while not predicate():
+        now = time.monotonic()
+        if end is not None and now > end:
+            return False
+        wake = end if end is not None else now + slice_s
+        due = None
+        for node in deadline_nodes:
+            d = node.wall_deadline()
+            if d is not None and d < wake:
+                wake, due = d, node
+        wait = wake - now
+        if due is not None and wait <= 0.0:
+            due.on_wall_deadline()
+        elif due is not None or future is None:
+            executor.spin_once(timeout_sec=max(0.0, min(wait, slice_s)))
+        else:
+            # EventsExecutor: spin_until_future_complete without timeout_sec never returns.
+            executor.spin_until_future_complete(future, timeout_sec=min(wait, slice_s))
+    return True
 
 
 def run_nodes(factory: Callable, argv: list[str] | None = None,
@@ -82,7 +114,7 @@ def run_nodes(factory: Callable, argv: list[str] | None = None,
             executor.add_node(node)
         gc.collect()
         gc.freeze()
-        return spin(executor, exit_request)
+        return spin(executor, exit_request, nodes=nodes)
     finally:
         for node in nodes:
             close = getattr(node, "close", None)

@@ -124,7 +124,6 @@ class SimulatorNode(Node):
         self.create_timer(0.1, self._publish_status, clock=self._steady)
         self.create_timer(self.answer_timeout / 4 if self.answer_timeout > 0 else 0.05,
                           self._check_progress, clock=self._steady)
-        self._tick_timer = None
         self.get_logger().info(
             f"scenario {self.scenario.name!r}, {self.mode}, dt = {self.dt:g} s, controllers "
             f"{self.controllers or 'none (open loop)'}")
@@ -165,9 +164,6 @@ class SimulatorNode(Node):
         return response
 
     def _on_reset(self, request, response):
-        if self._tick_timer is not None:
-            self.destroy_timer(self._tick_timer)
-            self._tick_timer = None
         self._reset_run()
         response.success, response.message = True, "reset: waiting for ~/start or autostart"
         return response
@@ -179,11 +175,7 @@ class SimulatorNode(Node):
         self.state = SimulatorStatus.STATE_RUNNING
         self._started_wall = time.monotonic()
         self.get_logger().info("run started")
-        if self.mode == "realtime":
-            self._publish_sample()
-            self._tick_timer = self.create_timer(self.dt, self._on_tick, clock=self._steady)
-        else:
-            self._publish_sample()
+        self._publish_sample()
 
     def graph_ready(self) -> bool:
         """Every expected controller and extra subscriber is matched (autostart)."""
@@ -343,17 +335,25 @@ class SimulatorNode(Node):
         if self._advance():
             self._publish_sample()
 
-    def _on_tick(self) -> None:
+    def wall_deadline(self) -> float | None:
+        """Realtime: the monotonic time sample k+1 is due (the spin loop wakes us then)."""
+        if self.mode != "realtime" or self.state != SimulatorStatus.STATE_RUNNING:
+            return None
+        return self._started_wall + (self.sim.k + 1) * self.dt
+
+    def on_wall_deadline(self) -> None:
+        """Realtime: advance to where the wall clock is, with the latest commands."""
         if self.state != SimulatorStatus.STATE_RUNNING:
             return
         now = time.monotonic()
-        due = int((now - self._started_wall) / self.dt)  # periods that should have passed
-        behind = due - self.sim.k
-        if behind <= 0:
-            return
-        self.jitter.add(now - (self._started_wall + due * self.dt))
-        if behind > 1:
-            self.missed_ticks += behind - 1
+        # sample k+1 is due at start + (k+1) dt; lateness beyond a period means the
+        # samples in between were never published: missed ticks
+        late = now - (self._started_wall + (self.sim.k + 1) * self.dt)
+        if late < 0.0:
+            return  # the timer fired early: this period is not over yet
+        behind = 1 + int(late / self.dt)
+        self.jitter.add(late)
+        self.missed_ticks += behind - 1
         for i in range(2):
             # a wheel whose latest command answers an older sample missed this tick
             if self._expected[i] and self.last_command_sample[i] < self.sim.k:
@@ -374,9 +374,6 @@ class SimulatorNode(Node):
         truth = self._msgs[2]
         self._fill_truth(truth, _stamp(self.sim.t), self.sim.k)
         self.truth_pub.publish(truth)
-        if self._tick_timer is not None:
-            self.destroy_timer(self._tick_timer)
-            self._tick_timer = None
         log = self.get_logger().error if state == SimulatorStatus.STATE_FAILED \
             else self.get_logger().info
         log(f"run {self._state_name()} at t = {self.sim.t:.3f} s (sample {self.sim.k}): "

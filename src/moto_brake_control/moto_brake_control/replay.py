@@ -1,0 +1,85 @@
+"""Replay recorded controller inputs into a fresh controller and compare its commands.
+
+The regression check behind ``moto-brake replay-check``: a bag holds each controller's
+effective configuration (``controller_config/<wheel>``, the document of
+:func:`config_document`), the sensor samples and set-points it answered and the commands it
+sent. Feeding the same inputs to a new :class:`SlipController` must give the same
+commands, float for float, unless the controller code or a gain changed.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Mapping
+
+import yaml
+
+from .config import ControllerConfig, config_from_parameters, to_parameters
+from .controller import SlipController
+
+DOCUMENT_VERSION = 1
+
+
+def config_document(config: ControllerConfig, wheel: str, wheel_radius: float) -> str:
+    """YAML of everything needed to rebuild one wheel's controller."""
+    return yaml.safe_dump({"version": DOCUMENT_VERSION, "wheel": wheel,
+                           "wheel_radius": float(wheel_radius),
+                           "parameters": to_parameters(config)}, sort_keys=True)
+
+
+def config_from_document(text: str, overrides: Mapping | None = None
+                         ) -> tuple[ControllerConfig, str, float]:
+    """Inverse of :func:`config_document`; ``overrides`` replace flat parameters."""
+    doc = yaml.safe_load(text)
+    if not isinstance(doc, dict) or doc.get("version") != DOCUMENT_VERSION:
+        raise ValueError(f"controller configuration document: expected version "
+                         f"{DOCUMENT_VERSION}, got {doc!r:.80}")
+    params = dict(doc["parameters"])
+    params.update(overrides or {})
+    return config_from_parameters(params), doc["wheel"], float(doc["wheel_radius"])
+
+
+@dataclass(frozen=True)
+class RecordedSample:
+    """One answered sample: the inputs the controller saw and the torque it sent."""
+    sample: int
+    wheel_speed: float
+    vehicle_speed: float
+    slip_setpoint: float
+    valid: bool
+    torque: float
+
+
+@dataclass(frozen=True)
+class Divergence:
+    sample: int
+    recorded: float
+    replayed: float
+
+    def __str__(self) -> str:
+        return (f"sample {self.sample}: recorded torque {self.recorded!r} N m, replayed "
+                f"{self.replayed!r} N m (difference {self.replayed - self.recorded:+.6g})")
+
+
+def first_divergence(config: ControllerConfig, wheel: str, wheel_radius: float,
+                     samples: Iterable[RecordedSample], validate: bool = False,
+                     retunes: Mapping[int, ControllerConfig] | None = None
+                     ) -> tuple[Divergence | None, int]:
+    """Replay ``samples`` in order; the first command that differs, and how many matched.
+
+    ``retunes`` maps a sample index to a configuration taken (as a live ``set_parameters``
+    would) just before that sample.
+    """
+    controller = SlipController(config, wheel, wheel_radius=wheel_radius, validate=validate)
+    pending = dict(retunes or {})
+    matched = 0
+    for s in samples:
+        if pending:
+            for k in sorted(k for k in pending if k <= s.sample):
+                controller.retune(pending.pop(k))
+        out = controller.step(s.wheel_speed, s.vehicle_speed, s.slip_setpoint, s.valid)
+        same = out.torque == s.torque or (math.isnan(out.torque) and math.isnan(s.torque))
+        if not same:
+            return Divergence(s.sample, s.torque, out.torque), matched
+        matched += 1
+    return None, matched

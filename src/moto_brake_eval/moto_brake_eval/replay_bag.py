@@ -1,0 +1,70 @@
+"""Read what ``replay-check`` needs from a bag: per wheel, the controller's configuration(s),
+its inputs per sample and the command it sent (see :mod:`moto_brake_control.replay`)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Mapping
+
+from moto_brake_control.config import ControllerConfig
+from moto_brake_control.replay import (Divergence, RecordedSample, config_from_document,
+                                       first_divergence)
+
+
+class ReplayError(ValueError):
+    """The bag lacks what a replay needs; the message says what."""
+
+
+def check_bag(bag: Path | str, wheels=("front", "rear"), overrides: Mapping | None = None,
+              namespace: str = "/moto") -> dict[str, tuple[Divergence | None, int]]:
+    from moto_brake_eval.bag.reader import bag_info, read_messages
+
+    present = {t.name for t in bag_info(bag).topics}
+    topics = {f"{namespace}/wheel_speeds", f"{namespace}/vehicle_speed"}
+    for wheel in wheels:
+        topics |= {f"{namespace}/slip_setpoint/{wheel}", f"{namespace}/brake_torque/{wheel}",
+                   f"{namespace}/controller_config/{wheel}"}
+    missing = sorted(topics - present)
+    if missing:
+        raise ReplayError(f"{bag}: replay needs topics {', '.join(missing)}, which the bag "
+                          "does not hold (record the whole /moto namespace)")
+    wheel_speeds, vehicle_speeds = {}, {}
+    setpoints = {w: {} for w in wheels}
+    commands = {w: {} for w in wheels}
+    configs = {w: [] for w in wheels}          # (first sample after it, document)
+    last_sample = -1
+    for item in read_messages(bag, topics=sorted(topics)):
+        name = item.topic[len(namespace) + 1:]
+        msg = item.message
+        if name == "wheel_speeds":
+            wheel_speeds[msg.sample] = msg
+            last_sample = max(last_sample, msg.sample)
+        elif name == "vehicle_speed":
+            vehicle_speeds[msg.sample] = msg
+        else:
+            kind, wheel = name.rsplit("/", 1)
+            if kind == "slip_setpoint":
+                setpoints[wheel][msg.sample] = msg.slip
+            elif kind == "brake_torque":
+                commands[wheel][msg.sample] = msg
+            else:
+                configs[wheel].append((last_sample + 1, msg.data))
+    results = {}
+    for wheel in wheels:
+        if not configs[wheel]:
+            raise ReplayError(f"{bag}: no {namespace}/controller_config/{wheel} message")
+        try:
+            base, cfg_wheel, radius = config_from_document(configs[wheel][0][1], overrides)
+            retunes: dict[int, ControllerConfig] = {
+                k: config_from_document(text, overrides)[0] for k, text in configs[wheel][1:]}
+        except ValueError as exc:
+            raise ReplayError(f"{bag}: controller_config/{wheel}: {exc}") from None
+        samples = []
+        for k in sorted(commands[wheel]):
+            ws, vs = wheel_speeds.get(k), vehicle_speeds.get(k)
+            if ws is None or vs is None or k not in setpoints[wheel]:
+                raise ReplayError(f"{bag}: the inputs of sample {k} ({wheel}) are incomplete")
+            samples.append(RecordedSample(
+                k, getattr(ws, wheel), vs.speed, setpoints[wheel][k],
+                bool(getattr(ws, f"{wheel}_valid") and vs.valid), commands[wheel][k].torque))
+        results[wheel] = first_divergence(base, cfg_wheel, radius, samples, retunes=retunes)
+    return results
