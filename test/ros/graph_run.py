@@ -39,6 +39,14 @@ class Collector:
     def finished(self) -> bool:
         return bool(self.status) and self.status[-1].state in DONE
 
+    def complete(self) -> bool:
+        """Every sample of a finished run is in (the states trail the final status)."""
+        if not self.finished():
+            return False
+        final = self.status[-1].sample  # the state after the last command
+        return (bool(self.truth) and self.truth[-1].sample >= final and
+                all(s and s[-1].sample >= final - 1 for s in (self.front, self.rear)))
+
     def record(self, dt: float, **meta):
         return record_from_messages(by_sample(self.truth), by_sample(self.front),
                                     by_sample(self.rear), dt, **meta)

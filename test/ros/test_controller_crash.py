@@ -34,6 +34,9 @@ def test_front_controller_killed_and_restarted(rclpy_context, processes):
         spin_until(executor, lambda: collector.front[-1].sample > killed_at + 200, 60,
                    "the restarted controller to answer")
         spin_until(executor, collector.finished, 300, "the run to finish")
+        last = collector.status[-1].sample - 1
+        spin_until(executor, lambda: collector.front[-1].sample >= last and
+                   collector.rear[-1].sample >= last, 10, "the states of the last sample")
     finally:
         executor.shutdown(timeout_sec=1.0)
     status = collector.status[-1]

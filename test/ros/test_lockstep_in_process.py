@@ -28,8 +28,7 @@ def run_lockstep(context, scenario: str, controller: str):
                    "the graph to be matched")
         sim.start()
         spin_until(executor, collector.finished, 300, "the run to finish")
-        spin_until(executor, lambda: len(collector.truth) >= sim.sim.k + 1, 10,
-                   "the last samples")
+        spin_until(executor, collector.complete, 10, "the last samples")
         return sim, collector
     finally:
         executor.shutdown(timeout_sec=1.0)

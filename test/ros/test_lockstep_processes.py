@@ -44,8 +44,7 @@ def test_separate_processes_reproduce_offline(rclpy_context, processes, controll
         spin_until(executor, collector.finished, 300, "the run to finish")
         status = collector.status[-1]
         assert status.state == status.STATE_FINISHED, status.message
-        final_k = status.sample
-        spin_until(executor, lambda: len(collector.truth) >= final_k + 1, 10, "the last samples")
+        spin_until(executor, collector.complete, 10, "the last samples")
     finally:
         executor.shutdown(timeout_sec=1.0)
     assert status.missed_front == 0 and status.missed_rear == 0

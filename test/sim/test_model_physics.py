@@ -123,7 +123,7 @@ def test_pitch_model_settles_to_static_loads(vehicle, dry):
 def test_energy_balance(vehicle, dry, mode):
     """m v^2/2 + J_f w_f^2/2 + J_r w_r^2/2 lost == integral of
     sum_i [Fx_i (v - r_i w_i) + Tb_i w_i] + D v  (tyre slip + brake + drag work)."""
-    m = MotorcycleModel(vehicle, dry, load_transfer=mode, drag=True)
+    m = MotorcycleModel(vehicle, dry, load_transfer=mode, drag=True, energy=True)
     m.reset(27.78)
     ke0 = m.kinetic_energy()
     for k in range(3500):

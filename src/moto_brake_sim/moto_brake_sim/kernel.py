@@ -26,13 +26,15 @@ PARAM_NAMES = ("t1f", "t2f", "t3f", "t1r", "t2r", "t3r", "m", "g", "h", "lf", "l
                "arx", "sw_free", "kr_cr")
 
 
-def _rhs(k: str, pitch: bool, relax: bool, drag: bool, air: bool = False) -> list[str]:
+def _rhs(k: str, pitch: bool, relax: bool, drag: bool, air: bool = False,
+         energy: bool = True) -> list[str]:
     """Right-hand side at stage ``k``: inputs ``v{k}, wf{k}, ...``, outputs ``dv{k}, ...``.
 
     (24) Burckhardt with odd continuation; (25) or pitch-heave loads, clipped at 0;
     (21) or relaxation; (20) wheels with the locked-wheel (static friction) rule.
     ``air``: the rear wheel is off the road; it carries load only where the body has
     come back down to it (``dr >= swr``, ``swr`` the wheel's own suspension compression).
+    ``energy``: also the dissipated power ``P{k}`` (tyre slip + brake + drag work).
     """
     L = [
         f"iv = 1.0 / v{k} if v{k} > v_eps else inv_v_eps",
@@ -82,19 +84,24 @@ def _rhs(k: str, pitch: bool, relax: bool, drag: bool, air: bool = False) -> lis
     L += [
         f"Fx{k} = Fxf{k} + Fxr{k}",
         f"dv{k} = -(Fx{k}{D}) * inv_m",
-        # (20); a wheel at rest stays at rest while the brake can hold it
-        f"nf = rf * Fxf{k} - Tbf{k}",
-        f"if wf{k} <= 0.0 and nf < 0.0:",
-        f"    dwf{k} = 0.0", f"    Pf = Fxf{k} * v{k}",
-        "else:",
-        f"    dwf{k} = nf * inv_Jf", f"    Pf = Fxf{k} * (v{k} - rf * wf{k}) + Tbf{k} * wf{k}",
-        f"nr = rr * Fxr{k} - Tbr{k}",
-        f"if wr{k} <= 0.0 and nr < 0.0:",
-        f"    dwr{k} = 0.0", f"    Pr = Fxr{k} * v{k}",
-        "else:",
-        f"    dwr{k} = nr * inv_Jr", f"    Pr = Fxr{k} * (v{k} - rr * wr{k}) + Tbr{k} * wr{k}",
-        f"P{k} = Pf + Pr" + (f" + cd * v{k} * v{k} * v{k}" if drag else ""),
     ]
+    # (20); a wheel at rest stays at rest while the brake can hold it. The rolling case
+    # (w > 0) is tested first: it is the common one and needs no torque comparison.
+    for w, r, iJ in (("f", "rf", "inv_Jf"), ("r", "rr", "inv_Jr")):
+        roll = [f"    dw{w}{k} = ({r} * Fx{w}{k} - Tb{w}{k}) * {iJ}"]
+        held = [f"    n{w} = {r} * Fx{w}{k} - Tb{w}{k}",
+                f"    if n{w} < 0.0:", f"        dw{w}{k} = 0.0",
+                "    else:", f"        dw{w}{k} = n{w} * {iJ}"]
+        if energy:
+            roll += [f"    P{w} = Fx{w}{k} * (v{k} - {r} * w{w}{k}) + Tb{w}{k} * w{w}{k}"]
+            held = [f"    n{w} = {r} * Fx{w}{k} - Tb{w}{k}",
+                    f"    if n{w} < 0.0:", f"        dw{w}{k} = 0.0",
+                    f"        P{w} = Fx{w}{k} * v{k}",
+                    "    else:", f"        dw{w}{k} = n{w} * {iJ}",
+                    f"        P{w} = Fx{w}{k} * (v{k} - {r} * w{w}{k}) + Tb{w}{k} * w{w}{k}"]
+        L += [f"if w{w}{k} > 0.0:"] + roll + ["else:"] + held
+    if energy:
+        L += [f"P{k} = Pf + Pr" + (f" + cd * v{k} * v{k} * v{k}" if drag else "")]
     if relax:
         L += [f"dFxf{k} = v{k} * inv_sf * (Fzf{k} * muf{k} - Fxf{k})",
               f"dFxr{k} = v{k} * inv_sr * (Fzr{k} * mur{k} - Fxr{k})"]
@@ -134,7 +141,8 @@ def _indent(lines, n):
     return [" " * n + ln for ln in lines]
 
 
-def _step_lines(pitch: bool, relax: bool, drag: bool, air: bool = False) -> list[str]:
+def _step_lines(pitch: bool, relax: bool, drag: bool, air: bool = False,
+                energy: bool = True) -> list[str]:
     """One RK4 step of size ``hs`` (``h2 = hs/2``, ``h6 = hs/6`` set by the caller) with
     actuator factors ``eh, e1`` and commands ``af, ar``.
 
@@ -149,15 +157,16 @@ def _step_lines(pitch: bool, relax: bool, drag: bool, air: bool = False) -> list
         L += ["swr2 = swr3 = sw_free + (swr - sw_free) * ekh",
               "swr4 = sw_free + (swr - sw_free) * ek1"]
     # stage 1 reads the state itself: rename instead of copying
-    L += [_stage1(ln, pitch, relax) for ln in _rhs("1", pitch, relax, drag, air)]
+    L += [_stage1(ln, pitch, relax) for ln in _rhs("1", pitch, relax, drag, air, energy)]
     for k, prev, hh in (("2", "1", "h2"), ("3", "2", "h2"), ("4", "3", "hs")):
         for s, d in S:
             # a state whose derivative is another state (z' = zd) reads that stage value
             line = f"{s}{k} = {s} + {hh} * {d}{prev}"
             L.append(_stage1(line, pitch, relax) if prev == "1" else line)
-        L += _rhs(k, pitch, relax, drag, air)
+        L += _rhs(k, pitch, relax, drag, air, energy)
     L.append("x += h6 * (v + 2.0 * (v2 + v3) + v4)")
-    L.append("E += h6 * (P1 + 2.0 * (P2 + P3) + P4)")
+    if energy:
+        L.append("E += h6 * (P1 + 2.0 * (P2 + P3) + P4)")
     # wheel angles only feed tone-ring sensors: the trapezoid rule is plenty
     L.append("phf += h2 * wf")
     L.append("phr += h2 * wr")
@@ -187,7 +196,7 @@ def _step_lines(pitch: bool, relax: bool, drag: bool, air: bool = False) -> list
 
 
 def source(pitch: bool, relax: bool, drag: bool, delay: bool = False,
-           air: bool = False) -> str:
+           air: bool = False, energy: bool = True) -> str:
     """Python source of ``make(params) -> (run, outputs)`` for one model variant.
 
     ``air`` (pitch model only): the variant used while the rear wheel is off the ground;
@@ -197,7 +206,7 @@ def source(pitch: bool, relax: bool, drag: bool, delay: bool = False,
     """
     if air and not pitch:
         raise ValueError("the airborne variant needs the pitch model")
-    step = _step_lines(pitch, relax, drag, air)
+    step = _step_lines(pitch, relax, drag, air, energy)
     sw = ", swr" if air else ""
     L = ["def make(" + ", ".join(PARAM_NAMES) + "):",
          f"    def run(n, k0, hs0, eh0, e10, Tcf, Tcr, delay, y, Tb, flags, ev, x_switch{sw}):",
@@ -284,7 +293,7 @@ def source(pitch: bool, relax: bool, drag: bool, delay: bool = False,
            "        Tbf1, Tbr1 = Tb"]
     if air:
         out += ["        swr1 = swr"]
-    out += _indent(_rhs("1", pitch, relax, drag, air), 8)
+    out += _indent(_rhs("1", pitch, relax, drag, air, False), 8)
     out += ["        return (dv1, Fxf1, Fxr1, Fzf1, Fzr1, sf1, sr1, muf1, mur1)"]
     L += out
     L += ["    return run, outputs"]
@@ -297,7 +306,8 @@ def _literal(value: float) -> str:
 
 
 @lru_cache(maxsize=256)
-def _compiled(pitch: bool, relax: bool, drag: bool, delay: bool, air: bool, values: tuple):
+def _compiled(pitch: bool, relax: bool, drag: bool, delay: bool, air: bool, energy: bool,
+              values: tuple):
     """``(run, outputs)`` with every parameter written into the code as a literal.
 
     Constants in the code are ``LOAD_CONST`` (no cell or global look-up) and the value
@@ -306,7 +316,7 @@ def _compiled(pitch: bool, relax: bool, drag: bool, delay: bool, air: bool, valu
     """
     import re
     from .model import Event  # late: model imports this module
-    src = source(pitch, relax, drag, delay, air)
+    src = source(pitch, relax, drag, delay, air, energy)
     params = dict(zip(PARAM_NAMES, values))
     lits = {k: _literal(v) for k, v in params.items() if math.isfinite(v)}
     head, body = src.split("\n", 1)
@@ -317,13 +327,13 @@ def _compiled(pitch: bool, relax: bool, drag: bool, delay: bool, air: bool, valu
                  "MAX_SUBSTEPS": MAX_SUBSTEPS}
     namespace.update({k: v for k, v in params.items() if k not in lits})
     code = compile(src, f"<moto_brake_sim.kernel pitch={pitch} relax={relax} drag={drag} "
-                        f"delay={delay} air={air}>", "exec")
+                        f"delay={delay} air={air} energy={energy}>", "exec")
     exec(code, namespace)  # noqa: S102 - our own template, no external input
     return namespace["make"]()
 
 
 def build(params: dict, pitch: bool, relax: bool, drag: bool, delay: bool = False,
-          air: bool = False):
+          air: bool = False, energy: bool = True):
     """``(run, outputs)`` for the given constants (a dict with every name in PARAM_NAMES)."""
-    return _compiled(pitch, relax, drag, delay, air,
+    return _compiled(pitch, relax, drag, delay, air, energy,
                      tuple(float(params[k]) for k in PARAM_NAMES))

@@ -32,6 +32,7 @@ from .params import RoadProfile, VehicleParams
 from .tyre import BurckhardtRoad
 
 LOAD_TRANSFER_MODES = ("pitch", "static")
+_new_tuple = tuple.__new__
 EVENT_KINDS = ("lock_start", "lock_end", "lift_start", "lift_end", "stop", "cutout")
 
 
@@ -114,11 +115,14 @@ class MotorcycleModel:
     ``v_stop``: the run is *stopped* at ``v <= v_stop``; ``cutout_speed``: the ABS
     cut-out speed whose crossing is reported; ``v_eps``: slip is computed with
     ``max(v, v_eps)`` in the denominator, so it stays defined through standstill.
+    ``energy``: integrate the energy bookkeeping ``E_dissipated`` (off by default: it
+    costs ~10 % of the step time and changes nothing else; ``E_dissipated`` is then 0.0).
     """
 
     def __init__(self, vehicle: VehicleParams, road_profile, physics_dt: float = 1e-4,
                  load_transfer: str = "pitch", relaxation: bool = True, drag: bool = False,
-                 v_stop: float = 0.5, cutout_speed: float = 3.0, v_eps: float = 0.1):
+                 v_stop: float = 0.5, cutout_speed: float = 3.0, v_eps: float = 0.1,
+                 energy: bool = False):
         if isinstance(road_profile, BurckhardtRoad):
             road_profile = RoadProfile.uniform(road_profile)
         if not isinstance(road_profile, RoadProfile):
@@ -139,8 +143,17 @@ class MotorcycleModel:
         self.v_stop = float(v_stop)
         self.cutout_speed = float(cutout_speed)
         self.v_eps = float(v_eps)
+        self.energy = bool(energy)
         self._delay_steps = int(round(vehicle.actuator_delay_s / self.physics_dt))
         self._tau = vehicle.actuator_tau
+        # per-advance constants: actuator factors over a half / whole physics step
+        self._eh = math.exp(-0.5 * self.physics_dt / self._tau)
+        self._e1 = math.exp(-self.physics_dt / self._tau)
+        self._T_max_f, self._T_max_r = vehicle.T_max_f, vehicle.T_max_r
+        self._pitch = load_transfer == "pitch"
+        self._last_duration, self._last_n = None, 0
+        l = vehicle.wheelbase
+        self._geo = (l, vehicle.l_r, vehicle.l_f)
         self.reset(0.0)
 
     # ------------------------------------------------------------------ set-up
@@ -233,10 +246,12 @@ class MotorcycleModel:
         pitch = self.load_transfer == "pitch"
         delay = self._delay_steps > 0
         self._run_ground, self._out_ground = kernel.build(params, pitch, self.relaxation,
-                                                          self.drag, delay)
+                                                          self.drag, delay,
+                                                          energy=self.energy)
         if pitch:
             self._run_air, self._out_air = kernel.build(params, pitch, self.relaxation,
-                                                        self.drag, delay, air=True)
+                                                        self.drag, delay, air=True,
+                                                        energy=self.energy)
 
     # --------------------------------------------------------------- stepping
     def advance(self, T_cmd_f: float, T_cmd_r: float, duration: float) -> VehicleState:
@@ -245,27 +260,30 @@ class MotorcycleModel:
         ``duration`` must be a whole number of physics steps (``round(duration /
         physics_dt)`` steps are taken). Returns the new :attr:`state`.
         """
-        if not (math.isfinite(T_cmd_f) and math.isfinite(T_cmd_r)):
+        isfinite = math.isfinite
+        if not (isfinite(T_cmd_f) and isfinite(T_cmd_r)):
             raise ModelError(f"brake command not finite (front {T_cmd_f!r}, rear {T_cmd_r!r})",
                              self.t, self._state.as_dict())
-        hs = self.physics_dt
-        n = int(round(duration / hs))
-        if n < 1 or abs(n * hs - duration) > 1e-9 * max(1.0, abs(duration)):
-            raise ValueError(f"duration {duration!r} s is not a positive whole multiple of "
-                             f"physics_dt {hs!r} s")
-        veh = self.vehicle
-        Tcf = min(max(float(T_cmd_f), 0.0), veh.T_max_f)
-        Tcr = min(max(float(T_cmd_r), 0.0), veh.T_max_r)
+        if duration == self._last_duration:   # the usual case: the same control period
+            n = self._last_n
+        else:
+            hs = self.physics_dt
+            n = int(round(duration / hs))
+            if n < 1 or abs(n * hs - duration) > 1e-9 * max(1.0, abs(duration)):
+                raise ValueError(f"duration {duration!r} s is not a positive whole multiple "
+                                 f"of physics_dt {hs!r} s")
+            self._last_duration, self._last_n = duration, n
+        Tcf = min(max(float(T_cmd_f), 0.0), self._T_max_f)
+        Tcr = min(max(float(T_cmd_r), 0.0), self._T_max_r)
         self._cmd = (Tcf, Tcr)
-        eh = math.exp(-0.5 * hs / self._tau)
-        e1 = math.exp(-hs / self._tau)
+        hs, eh, e1 = self.physics_dt, self._eh, self._e1
         left = n
         while left:
             if self._swr is None:
                 done, self._y, self._Tb, self._flags = self._run_ground(
                     left, self._steps, hs, eh, e1, Tcf, Tcr, self._delay, self._y, self._Tb,
                     self._flags, self._events, self._xsw)
-                if self._flags[2] and self.load_transfer == "pitch":
+                if self._flags[2] and self._pitch:
                     self._take_off()
             else:
                 done, self._y, self._Tb, self._flags, self._swr = self._run_air(
@@ -277,13 +295,14 @@ class MotorcycleModel:
             left -= done
             if self._y[1] >= self._xsw:
                 # a wheel entered a new road segment: rebind the road and go on
+                veh = self.vehicle
                 x = self._y[1]
                 self._seg_f = self.road_profile.index_at(x + veh.l_f)
                 self._seg_r = self.road_profile.index_at(x - veh.l_r)
                 self._build()
         vals = self._y + self._Tb
         # one sum catches any NaN/inf (inf - inf is NaN too)
-        if not math.isfinite(sum(vals)):
+        if not isfinite(sum(vals)):
             names = ("v", "x", "w_f", "w_r", "Fx_f", "Fx_r", "d_f", "d_f_rate", "d_r",
                      "d_r_rate", "phi_f", "phi_r", "E_dissipated", "Tb_f", "Tb_r")
             raise ModelError("state is not finite", self.t, dict(zip(names, vals)))
@@ -308,17 +327,18 @@ class MotorcycleModel:
         return self._out_air(self._y, self._Tb, self._swr)
 
     def _make_state(self, out) -> VehicleState:
-        veh = self.vehicle
         v, x, wf, wr, _, _, df, dfd, dr, drd, phf, phr, E = self._y
-        l = veh.wheelbase
+        l, lr, lf = self._geo
         th, thd = (df - dr) / l, (dfd - drd) / l
-        z, zd = (veh.l_r * df + veh.l_f * dr) / l, (veh.l_r * dfd + veh.l_f * drd) / l
+        z, zd = (lr * df + lf * dr) / l, (lr * dfd + lf * drd) / l
         dv, Fxf, Fxr, Fzf, Fzr, sf, sr, muf, mur = out
         fl = self._flags
-        return VehicleState(
-            self.t, v, x, dv, wf, wr, sf, sr, muf, mur, Fxf, Fxr, Fzf, Fzr,
-            self._Tb[0], self._Tb[1], self._cmd[0], self._cmd[1], th, thd, z, zd, phf, phr, E,
-            self._road_f.name, self._road_r.name, fl[0], fl[1], fl[2], fl[3])
+        Tb, cmd = self._Tb, self._cmd
+        # tuple.__new__ skips the NamedTuple's Python-level __new__: same object, faster
+        return _new_tuple(VehicleState, (
+            self._steps * self.physics_dt, v, x, dv, wf, wr, sf, sr, muf, mur, Fxf, Fxr,
+            Fzf, Fzr, Tb[0], Tb[1], cmd[0], cmd[1], th, thd, z, zd, phf, phr, E,
+            self._road_f.name, self._road_r.name, fl[0], fl[1], fl[2], fl[3]))
 
     # ------------------------------------------------------------ properties
     @property
