@@ -69,3 +69,20 @@ def drain(executor, received: list, quiet: float = 0.3, limit: float = 5.0) -> N
         executor.spin_once(timeout_sec=0.02)
         if len(received) != count:
             count, changed = len(received), time.monotonic()
+
+
+def wait_for_node_subscription(executor, node, publisher, subscriber_node: str,
+                               timeout: float = 20.0) -> None:
+    """Wait until ``subscriber_node`` subscribes ``publisher``'s topic and is matched.
+
+    A bare subscription count can be satisfied by another (say, a previous test's) reader;
+    the graph names the node, and the count must then cover every reader the graph lists.
+    """
+    from harness import spin_until
+
+    def ready() -> bool:
+        infos = node.get_subscriptions_info_by_topic(publisher.topic_name)
+        return (any(info.node_name == subscriber_node for info in infos)
+                and publisher.get_subscription_count() >= len(infos))
+
+    spin_until(executor, ready, timeout, f"{subscriber_node} on {publisher.topic_name}")

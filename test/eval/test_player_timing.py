@@ -78,7 +78,9 @@ def node(rclpy_context, executor):
 
     node = rclpy.create_node("player_test", context=rclpy_context)
     executor.add_node(node)
-    return node
+    yield node
+    executor.remove_node(node)
+    node.destroy_node()  # its readers must not linger for the next test's graph
 
 
 def test_rate_2_takes_half_the_time(bags, processes, executor, node):
@@ -132,6 +134,8 @@ def test_clock_gives_use_sim_time_nodes_the_bag_time(bags, processes, executor,
     listener = Listener(sim, [WHEELS, SPEED, "/clock"])
     listener.got[WHEELS] = _Recorder(seen, sim)
     code, log = _play(processes, executor, listener, [bags["plain"], "--clock", "200"])
+    executor.remove_node(sim)
+    sim.destroy_node()
     assert code == 0, log
     clocks = [m.clock.sec * 10**9 + m.clock.nanosec for _, m in listener.got["/clock"]]
     end_ns = BASE_NS + (N - 1) * 10_000_000

@@ -11,8 +11,7 @@ import time
 
 import pytest
 
-from bag_test_utils import ROOT, moto_brake
-from harness import wait_for_subscribers
+from bag_test_utils import ROOT, moto_brake, wait_for_node_subscription
 
 RATE_HZ = 200
 RUN_S = 2.6
@@ -41,7 +40,7 @@ def killed(tmp_path_factory):
                                     QoSProfile(depth=1000,
                                                reliability=ReliabilityPolicy.RELIABLE))
         recorder = group.start_node("recorder", "moto_brake_eval", "recorder", ["-o", str(bag)])
-        wait_for_subscribers(executor, pub)
+        wait_for_node_subscription(executor, node, pub, "recorder")
         sent_at = []
         start = time.monotonic()
         while time.monotonic() - start < RUN_S:

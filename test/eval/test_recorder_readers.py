@@ -11,8 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from bag_test_utils import ROOT, assert_fields_equal, ros_type_name
-from harness import spin_until, wait_for_subscribers
+from bag_test_utils import ROOT, assert_fields_equal, ros_type_name, wait_for_node_subscription
 from msg_fixtures import message_types, populated
 
 ROUNDS = 12          # messages per topic
@@ -50,7 +49,7 @@ def recorded(tmp_path_factory):
                                     ["-o", str(bag), "--split-duration", "0.2"])
         for topic, pub in pubs.items():
             if topic != "/elsewhere":
-                wait_for_subscribers(executor, pub)
+                wait_for_node_subscription(executor, node, pub, "recorder")
         sent = {topic: [] for topic in pubs}
         for k in range(ROUNDS):
             for i, (topic, pub) in enumerate(pubs.items()):

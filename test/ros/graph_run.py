@@ -6,10 +6,13 @@ nodes in one EventsExecutor (the ``graph`` executable's composition).
 """
 from __future__ import annotations
 
+import copy
+
 from moto_brake_msgs.msg import SimulatorStatus, SlipControllerState, VehicleState
 
 from moto_brake_eval.records import by_sample, record_from_messages
 from moto_brake_sim.nodes import runner
+from moto_brake_sim.nodes.intra import make_subscription
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 
 DONE = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
@@ -18,17 +21,21 @@ DONE = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
 class Collector:
     """Subscriptions of a test node that keep every sample of a run."""
 
-    def __init__(self, node, namespace: str = "/moto"):
+    def __init__(self, node, namespace: str = "/moto", intra=None):
+        """With ``intra`` (the bus of an in-process graph) the controller states come by
+        local delivery, copied (a local callback must not keep the message)."""
         self.node = node
         self.truth, self.front, self.rear, self.status = [], [], [], []
         qos = control_qos()
+        keep = (lambda store: lambda m: store.append(copy.deepcopy(m))) if intra is not None \
+            else (lambda store: store.append)
         self.subs = [
-            node.create_subscription(VehicleState, f"{namespace}/vehicle_state",
-                                     self.truth.append, qos),
-            node.create_subscription(SlipControllerState, f"{namespace}/controller_state/front",
-                                     self.front.append, qos),
-            node.create_subscription(SlipControllerState, f"{namespace}/controller_state/rear",
-                                     self.rear.append, qos),
+            make_subscription(node, intra, VehicleState, f"{namespace}/vehicle_state",
+                              keep(self.truth), qos),
+            make_subscription(node, intra, SlipControllerState,
+                              f"{namespace}/controller_state/front", keep(self.front), qos),
+            make_subscription(node, intra, SlipControllerState,
+                              f"{namespace}/controller_state/rear", keep(self.rear), qos),
             node.create_subscription(SimulatorStatus, f"{namespace}/status",
                                      self.status.append, status_qos()),
         ]

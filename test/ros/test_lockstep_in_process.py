@@ -19,7 +19,7 @@ def run_lockstep(context, scenario: str, controller: str):
         Parameter("autostart", value=False)])
     sim = nodes[0]
     probe = Node("lockstep_probe", context=context)
-    collector = Collector(probe)
+    collector = Collector(probe, intra=sim.intra)
     executor = EventsExecutor(context=context)
     for n in (*nodes, probe):
         executor.add_node(n)
@@ -27,8 +27,8 @@ def run_lockstep(context, scenario: str, controller: str):
         spin_until(executor, lambda: collector.matched() and sim.graph_ready(), 20,
                    "the graph to be matched")
         sim.start()
-        spin_until(executor, collector.finished, 300, "the run to finish")
-        spin_until(executor, collector.complete, 10, "the last samples")
+        spin_until(executor, collector.finished, 300, "the run to finish", nodes=nodes)
+        spin_until(executor, collector.complete, 10, "the last samples", nodes=nodes)
         return sim, collector
     finally:
         executor.shutdown(timeout_sec=1.0)

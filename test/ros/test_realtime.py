@@ -14,12 +14,13 @@ def test_realtime_emergency_stop_without_wheel_lock(rclpy_context):
                     simulator_overrides=[Parameter("autostart", value=False)])
     sim = nodes[0]
     probe = Node("realtime_probe", context=rclpy_context)
-    collector = Collector(probe)
+    collector = Collector(probe, intra=sim.intra)
     executor = EventsExecutor(context=rclpy_context)
     for n in (*nodes, probe):
         executor.add_node(n)
     try:
-        spin_until(executor, lambda: collector.matched() and sim.graph_ready(), 20, "matching")
+        spin_until(executor, lambda: collector.matched() and sim.graph_ready(), 20, "matching",
+                   nodes=nodes)
         sim.start()
         wall0 = time.monotonic()
         spin_until(executor, collector.finished, 60, "the stop", nodes=nodes)

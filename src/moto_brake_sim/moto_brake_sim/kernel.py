@@ -83,7 +83,9 @@ def _rhs(k: str, pitch: bool, relax: bool, drag: bool, air: bool = False,
     D = f" + cd * v{k} * v{k}" if drag else ""
     L += [
         f"Fx{k} = Fxf{k} + Fxr{k}",
-        f"dv{k} = -(Fx{k}{D}) * inv_m",
+        # -(a) * b == a * (-b) bit for bit (IEEE rounding is sign-symmetric); -inv_m folds
+        # into one constant, so this saves the negation
+        f"dv{k} = (Fx{k}{D}) * -inv_m",
     ]
     # (20); a wheel at rest stays at rest while the brake can hold it. The rolling case
     # (w > 0) is tested first: it is the common one and needs no torque comparison.
@@ -190,7 +192,7 @@ def _step_lines(pitch: bool, relax: bool, drag: bool, air: bool = False,
               "    swr = dr",
               "    if Wr + kr * dr + cr * drd > 0.0:",
               "        touch = True"]
-    else:
+    elif not relax or not pitch:
         L += ["if Fzr1 == 0.0:", "    lifted = True"]
     return L
 
@@ -225,7 +227,7 @@ def source(pitch: bool, relax: bool, drag: bool, delay: bool = False,
     if delay:
         L += ["            delay.append((Tcf, Tcr))",
               "            af, ar = delay.popleft()"]
-    if not air:
+    if not air and not (pitch and relax):
         L += ["            lifted = False"]
     if relax:
         L += _indent(step, 12)
@@ -255,13 +257,18 @@ def source(pitch: bool, relax: bool, drag: bool, delay: bool = False,
             "if touch:",
             "    lift = False",
             "    ev.append(_Event((k0 + i) * hs0, 'lift_end', None))"]
+    elif pitch and relax:
+        # one stage-1 load per step, and the rear is on the road on entry: a zero load
+        # is the take-off; the other checks of this step run, then the loop hands over
+        ev_lift = [
+            "if Fzr1 == 0.0:",
+            "    lift = True",
+            "    ev.append(_Event((k0 + i - 1) * hs0, 'lift_start', None))"]
     else:
         ev_lift = [
             "if lifted != lift:",
             "    lift = lifted",
             "    ev.append(_Event((k0 + i - 1) * hs0, 'lift_start' if lift else 'lift_end', None))"]
-        if pitch:
-            ev_lift += ["    if lift:", "        lift_break = True"]
     L += _indent(ev_lift + [
         "if (wf == 0.0) != lockf:",
         "    lockf = not lockf",
@@ -282,8 +289,7 @@ def source(pitch: bool, relax: bool, drag: bool, delay: bool = False,
         L += ["            if touch:", "                break"]
     elif pitch:
         # the rear left the road: hand over to the airborne variant
-        L += ["            if lift_break:", "                break"]
-        L.insert(L.index("            lifted = False") + 1, "            lift_break = False")
+        L += ["            if lift:", "                break"]
     ret = ["        return (i, [v, x, wf, wr, Fxf, Fxr, df, dfd, dr, drd, phf, phr, E], [Tbf, Tbr],",
            "                [lockf, lockr, lift, stopped, cut]" + (", swr)" if air else ")")]
     L += ret

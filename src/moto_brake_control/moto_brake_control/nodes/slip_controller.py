@@ -46,6 +46,7 @@ from moto_brake_control.controller import (CONTROLLER_CODES, FAULT_INVALID, FAUL
                                            SlipController)
 from moto_brake_control.sample_sync import SampleAssembler
 from moto_brake_control.replay import config_document
+from moto_brake_sim.nodes.intra import IntraProcess, make_publisher, make_subscription
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 from moto_brake_sim.nodes.runner import run_nodes
 
@@ -59,7 +60,7 @@ class StartupError(RuntimeError):
 class SlipControllerNode(Node):
     """One wheel's controller; named ``slip_controller_<wheel>`` unless remapped."""
 
-    def __init__(self, wheel: str | None = None, **kwargs):
+    def __init__(self, wheel: str | None = None, intra: IntraProcess | None = None, **kwargs):
         kwargs.setdefault("namespace", "/moto")
         name = kwargs.pop("node_name", None) or \
             (f"slip_controller_{wheel}" if wheel in WHEELS else "slip_controller")
@@ -68,6 +69,7 @@ class SlipControllerNode(Node):
             overrides.append(Parameter("wheel", value=wheel))
             kwargs["parameter_overrides"] = overrides
         super().__init__(name, **kwargs)
+        self.intra = intra
         self.wheel = self._declare_str("wheel", "front", "front | rear", read_only=True)
         if self.wheel not in WHEELS:
             raise StartupError(f"parameter wheel = {self.wheel!r} must be front or rear")
@@ -112,25 +114,26 @@ class SlipControllerNode(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
         qos = control_qos()
-        self.cmd_pub = self.create_publisher(BrakeTorqueCommand, f"brake_torque/{self.wheel}", qos)
-        self.state_pub = self.create_publisher(SlipControllerState,
-                                               f"controller_state/{self.wheel}", qos)
+        self.cmd_pub = make_publisher(self, intra, BrakeTorqueCommand,
+                                      f"brake_torque/{self.wheel}", qos)
+        self.state_pub = make_publisher(self, intra, SlipControllerState,
+                                        f"controller_state/{self.wheel}", qos)
         # The effective configuration, latched: a bag of the run then holds what
         # `moto-brake replay-check` needs to rebuild this controller.
         self.config_pub = self.create_publisher(String, f"controller_config/{self.wheel}",
                                                 status_qos())
         attr = self.wheel  # WheelSpeeds.front / .rear
         valid_attr = f"{self.wheel}_valid"
-        self.create_subscription(
-            WheelSpeeds, "wheel_speeds",
+        make_subscription(
+            self, intra, WheelSpeeds, "wheel_speeds",
             lambda m: self._on_input(self.sync.wheel(
                 m.sample, m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec,
                 getattr(m, attr), getattr(m, valid_attr)), m), qos)
-        self.create_subscription(
-            VehicleSpeed, "vehicle_speed",
+        make_subscription(
+            self, intra, VehicleSpeed, "vehicle_speed",
             lambda m: self._on_input(self.sync.vehicle(m.sample, m.speed, m.valid), m), qos)
-        self.create_subscription(
-            SlipSetpoint, f"slip_setpoint/{self.wheel}",
+        make_subscription(
+            self, intra, SlipSetpoint, f"slip_setpoint/{self.wheel}",
             lambda m: self._on_input(self.sync.setpoint(m.sample, m.slip), m), qos)
         self._cmd = BrakeTorqueCommand(wheel=self.wheel_code)
         self._state = SlipControllerState(wheel=self.wheel_code,
@@ -272,9 +275,10 @@ def _descriptor(text, lo=None, hi=None, read_only=False):
     return d
 
 
-def create_node(wheel: str | None = None, **kwargs) -> SlipControllerNode:
+def create_node(wheel: str | None = None, intra: IntraProcess | None = None,
+                **kwargs) -> SlipControllerNode:
     """Build the node in an initialised rclpy context (kwargs go to ``rclpy.node.Node``)."""
-    return SlipControllerNode(wheel, **kwargs)
+    return SlipControllerNode(wheel, intra, **kwargs)
 
 
 def wheel_from_arguments(argv: list[str]) -> str | None:

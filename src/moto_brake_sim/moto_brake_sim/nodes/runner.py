@@ -50,13 +50,21 @@ def spin_until(executor, predicate: Callable[[], bool], timeout: float | None = 
                nodes=(), future=None, slice_s: float = 0.05) -> bool:
     """Spin until ``predicate()``; False on ``timeout``. Serves the nodes' wall deadlines.
 
-    A node with a ``wall_deadline()`` method (the simulator in realtime mode) is woken at
+    Nodes composed with an :class:`~moto_brake_sim.nodes.intra.IntraProcess` (attribute
+    ``intra``) get their local deliveries run here. A node with a ``wall_deadline()`` method (the simulator in realtime mode) is woken at
     that ``time.monotonic()`` instant by this loop itself: a ROS timer's event would queue
     behind whatever callbacks are pending and reach the 1 kHz loop up to a period late.
     """
     deadline_nodes = [n for n in nodes if hasattr(n, "wall_deadline")]
+    buses = {id(b): b for b in (getattr(n, "intra", None) for n in nodes) if b is not None}
+    drains = [b.drain for b in buses.values()]
     end = None if timeout is None else time.monotonic() + timeout
     while not predicate():
+        if drains and sum(drain() for drain in drains):
+            # local deliveries ran (a bounded batch): give the executor one turn, then
+            # look at the predicate again
+            executor.spin_once(timeout_sec=0.0)
+            continue
         now = time.monotonic()
         if end is not None and now > end:
             return False

@@ -36,6 +36,7 @@ from std_srvs.srv import Trigger
 
 from moto_brake_msgs.msg import (BrakeTorqueCommand, SimulatorStatus, SlipSetpoint,
                                  VehicleSpeed, VehicleState, WheelSpeeds)
+from moto_brake_sim.nodes.intra import IntraProcess, make_publisher, make_subscription
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 from moto_brake_sim.nodes.runner import run_nodes
 from moto_brake_sim.timing import Window
@@ -54,9 +55,13 @@ def _stamp(t: float) -> Time:
 
 
 class SimulatorNode(Node):
-    def __init__(self, **kwargs):
+    """The simulator; ``intra`` (an :class:`..intra.IntraProcess`) when composed with the
+    controllers in one process."""
+
+    def __init__(self, intra: IntraProcess | None = None, **kwargs):
         kwargs.setdefault("namespace", "/moto")
         super().__init__("simulator", **kwargs)
+        self.intra = intra
         p = self._param
         self.scenario_name = p("scenario", "paper_steps", "scenario name (config/scenarios) or "
                                "YAML path", read_only=True)
@@ -101,16 +106,16 @@ class SimulatorNode(Node):
         self.dt = self.scenario.dt
 
         qos = control_qos()
-        self.wheel_pub = self.create_publisher(WheelSpeeds, "wheel_speeds", qos)
-        self.speed_pub = self.create_publisher(VehicleSpeed, "vehicle_speed", qos)
-        self.truth_pub = self.create_publisher(VehicleState, "vehicle_state", qos)
-        self.setpoint_pubs = [self.create_publisher(SlipSetpoint, f"slip_setpoint/{w}", qos)
-                              for w in WHEELS]
+        pub = lambda msg_type, topic: make_publisher(self, intra, msg_type, topic, qos)  # noqa: E731
+        self.wheel_pub = pub(WheelSpeeds, "wheel_speeds")
+        self.speed_pub = pub(VehicleSpeed, "vehicle_speed")
+        self.truth_pub = pub(VehicleState, "vehicle_state")
+        self.setpoint_pubs = [pub(SlipSetpoint, f"slip_setpoint/{w}") for w in WHEELS]
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", qos)
         self.status_pub = self.create_publisher(SimulatorStatus, "status", status_qos())
         self.command_subs = [
-            self.create_subscription(BrakeTorqueCommand, f"brake_torque/{w}",
-                                     lambda m, i=i: self._on_command(i, m), qos)
+            make_subscription(self, intra, BrakeTorqueCommand, f"brake_torque/{w}",
+                              lambda m, i=i: self._on_command(i, m), qos)
             for i, w in enumerate(WHEELS)]
         self.create_service(Trigger, "~/start", self._on_start)
         self.create_service(Trigger, "~/reset", self._on_reset)
@@ -409,8 +414,8 @@ class SimulatorNode(Node):
         self.status_pub.publish(self.status())
 
 
-def create_node(**kwargs) -> SimulatorNode:
-    return SimulatorNode(**kwargs)
+def create_node(intra: IntraProcess | None = None, **kwargs) -> SimulatorNode:
+    return SimulatorNode(intra, **kwargs)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,92 @@
+"""Intra-process delivery between nodes composed in one process (rclcpp has it, rclpy not).
+
+Nodes built with an :class:`IntraProcess` hand messages to each other's callbacks directly
+instead of through DDS (serialise, take, deserialise: ~15 us a message here, more than a
+physics step), while every topic stays on DDS for anybody outside: a publication is
+serialised only when a DDS subscriber (a recorder, ``moto-brake`` tools, a test probe) is
+matched. Nodes built without one use plain rclpy publishers and subscriptions.
+
+Rules that keep it equivalent to DDS delivery:
+- delivery is queued and run by the spin loop (:func:`..runner.spin_until` drains it), never
+  inside ``publish``: no recursion, and callbacks run in publication order;
+- a callback must not keep the message object (publishers reuse theirs): read its fields.
+"""
+from __future__ import annotations
+
+from collections import defaultdict, deque
+from typing import Callable
+
+
+class IntraProcess:
+    """The local bus of one process: resolved topic name -> local subscription callbacks."""
+
+    def __init__(self) -> None:
+        self._callbacks: dict[str, list[Callable]] = defaultdict(list)
+        self._publishers: dict[str, int] = defaultdict(int)
+        self._queue: deque = deque()
+
+    def publisher(self, node, msg_type, topic: str, qos) -> "LocalPublisher":
+        name = node.resolve_topic_name(topic)
+        self._publishers[name] += 1
+        return LocalPublisher(self, name, node.create_publisher(msg_type, topic, qos))
+
+    def subscription(self, node, msg_type, topic: str, callback: Callable, qos
+                     ) -> "LocalSubscription":
+        name = node.resolve_topic_name(topic)
+        self._callbacks[name].append(callback)
+        return LocalSubscription(self, name)
+
+    def drain(self, limit: int = 256) -> int:
+        """Run up to ``limit`` queued deliveries (and those they cause); how many ran.
+
+        Bounded so that the spin loop gets back to the executor (timers, services, DDS
+        subscribers) every few samples even while a lockstep run feeds itself.
+        """
+        queue, n = self._queue, 0
+        while queue and n < limit:
+            callback, msg = queue.popleft()
+            callback(msg)
+            n += 1
+        return n
+
+
+class LocalPublisher:
+    """Publishes to local callbacks (queued) and, when someone outside listens, to DDS."""
+
+    def __init__(self, bus: IntraProcess, name: str, dds_publisher):
+        self._bus = bus
+        self._local = bus._callbacks[name]  # the live list: later subscriptions count too
+        self._dds = dds_publisher
+        self.topic_name = name
+
+    def publish(self, msg) -> None:
+        if self._local:
+            self._bus._queue.extend((cb, msg) for cb in self._local)
+        if self._dds.get_subscription_count():
+            self._dds.publish(msg)
+
+    def get_subscription_count(self) -> int:
+        return len(self._local) + self._dds.get_subscription_count()
+
+
+class LocalSubscription:
+    """A local callback registration; counts local and DDS publishers like a subscription."""
+
+    def __init__(self, bus: IntraProcess, name: str):
+        self._bus = bus
+        self.topic_name = name
+
+    def get_publisher_count(self) -> int:
+        return self._bus._publishers[self.topic_name]
+
+
+def make_publisher(node, intra: IntraProcess | None, msg_type, topic: str, qos):
+    if intra is None:
+        return node.create_publisher(msg_type, topic, qos)
+    return intra.publisher(node, msg_type, topic, qos)
+
+
+def make_subscription(node, intra: IntraProcess | None, msg_type, topic: str, callback, qos):
+    if intra is None:
+        return node.create_subscription(msg_type, topic, callback, qos)
+    return intra.subscription(node, msg_type, topic, callback, qos)
