@@ -141,3 +141,17 @@ def test_info_output(tmp_path):
                  "Topic: /moto/wheel_speeds | Type: moto_brake_msgs/msg/WheelSpeeds | "
                  "Count: 50 | Serialization Format: cdr"):
         assert text in out, out
+
+
+def test_topic_selection():
+    from moto_brake_eval.nodes.recorder import TopicSelection
+
+    default = TopicSelection()
+    assert default("/moto/wheel_speeds") and default("/clock") and default("/moto")
+    assert not default("/motor/x") and not default("/rosout")
+    assert TopicSelection(namespace="/run1")("/run1/a") and not TopicSelection(
+        namespace="/run1")("/moto/a")
+    picked = TopicSelection(topics=["moto/a"], regex="^/b/")
+    assert picked("/moto/a") and picked("/b/c") and not picked("/moto/b")
+    assert not picked("/clock")  # an explicit choice replaces the default one
+    assert TopicSelection(record_all=True)("/rosout")

@@ -110,3 +110,30 @@ def test_reindex_recovers_all_but_the_last_second(killed, tmp_path):
     # A second reindex finds nothing left to repair.
     again = moto_brake("bag", "reindex", bag)
     assert again.returncode == 0 and "repaired" not in again.stdout, again.stdout
+
+
+def test_sigterm_finalises_and_ros_parameters_configure(processes, rclpy_context, executor,
+                                                        tmp_path):
+    """SIGTERM closes the bag like SIGINT; ``--ros-args -p`` sets the options; the default
+    selection follows the node's namespace."""
+    import rclpy
+    from moto_brake_msgs.msg import VehicleSpeed
+
+    node = rclpy.create_node("sigterm_test", context=rclpy_context)
+    executor.add_node(node)
+    bag = tmp_path / "by_parameter"
+    pub = node.create_publisher(VehicleSpeed, "/other/speed", 10)
+    ignored = node.create_publisher(VehicleSpeed, "/moto/not_selected", 10)
+    recorder = processes.start_node("recorder", "moto_brake_eval", "recorder", [
+        "--ros-args", "-p", f"output:={bag}", "-r", "__ns:=/other"])  # records /other/**
+    wait_for_node_subscription(executor, node, pub, "recorder")
+    for k in range(5):
+        pub.publish(VehicleSpeed(sample=k))
+        ignored.publish(VehicleSpeed(sample=k))
+    assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=5.0))
+    assert recorder.stop(sig=signal.SIGTERM) == 0, recorder.log()
+    from moto_brake_eval.bag.reader import read_messages
+
+    msgs = list(read_messages(bag))
+    assert [(m.topic, m.message.sample) for m in msgs] == [("/other/speed", k) for k in range(5)]
+    node.destroy_node()

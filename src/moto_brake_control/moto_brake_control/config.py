@@ -285,21 +285,21 @@ def _coerce(spec: ParamSpec, value: Any):
 # ---------------------------------------------------------------- YAML files
 
 def config_dirs() -> list[Path]:
-    """Where controller YAML files are looked up by name."""
+    """Where controller YAML files are looked up by name: ``controllers/`` of the project
+    configuration (:func:`moto_brake_sim.paths.config_dir`: ``$MOTO_BRAKE_CONFIG_DIR``, the
+    source tree, the install), then this package's installed share directory."""
+    from moto_brake_sim.errors import ConfigError
+    from moto_brake_sim.paths import config_dir
+
     dirs = []
-    env = os.environ.get("MOTO_BRAKE_CONFIG")
-    if env:
-        dirs.append(Path(env) / "controllers")
-    here = Path(__file__).resolve()
-    for up in here.parents:
-        cand = up / "config" / "controllers"
-        if cand.is_dir():
-            dirs.append(cand)
-            break
+    try:
+        dirs.append(config_dir() / "controllers")
+    except ConfigError:
+        pass
     try:
         from ament_index_python.packages import get_package_share_directory
         dirs.append(Path(get_package_share_directory("moto_brake_control")) / "config" / "controllers")
-    except Exception:
+    except Exception:  # noqa: BLE001 - not installed through ament: the first place serves
         pass
     return dirs
 

@@ -60,6 +60,10 @@ def fig3(runs, path: Path, wheel: str = "front") -> Path:
                 m = (t >= t0) & (t <= t1)
                 axes[0, col].plot(t[m], sp[m], color="k", lw=0.8, alpha=0.6,
                                   label="set-point $\\lambda^*$")
+    # below the cut-out speed slip runs to 1 as the wheel stops: keep the scale on control
+    top = max(0.3, 1.6 * float(np.nanmax(np.asarray(getattr(runs[0].record, f"setpoint_{tag}"),
+                                                   float))))
+    axes[0, 0].set_ylim(-0.02, top)
     for col in range(2):
         axes[0, col].set_ylabel(f"{wheel} slip $\\lambda$ [-]")
         axes[1, col].set_ylabel(f"{wheel} brake torque [N m]")

@@ -8,7 +8,11 @@ template, specialised for the options (load transfer, relaxation, drag) and inli
 four times into a loop over physics steps. The same template also produces the
 output function used for the public state, so reported forces are the integrated ones.
 
-Every parameter is a closure constant; the loop touches only local floats.
+Every parameter is written into the generated code as a float literal (``repr``
+round-trips exactly, so the arithmetic is bit-for-bit that of named constants); the loop
+touches only local floats. Variants: load transfer, relaxation, drag, actuator delay,
+energy bookkeeping (off unless asked for) and, for the pitch model, the airborne-rear
+variant (``air``) used between ``lift_start`` and ``lift_end``.
 """
 from __future__ import annotations
 
@@ -27,7 +31,7 @@ PARAM_NAMES = ("t1f", "t2f", "t3f", "t1r", "t2r", "t3r", "m", "g", "h", "lf", "l
 
 
 def _rhs(k: str, pitch: bool, relax: bool, drag: bool, air: bool = False,
-         energy: bool = True) -> list[str]:
+         energy: bool = True, outputs: bool = False) -> list[str]:
     """Right-hand side at stage ``k``: inputs ``v{k}, wf{k}, ...``, outputs ``dv{k}, ...``.
 
     (24) Burckhardt with odd continuation; (25) or pitch-heave loads, clipped at 0;
@@ -35,20 +39,23 @@ def _rhs(k: str, pitch: bool, relax: bool, drag: bool, air: bool = False,
     ``air``: the rear wheel is off the road; it carries load only where the body has
     come back down to it (``dr >= swr``, ``swr`` the wheel's own suspension compression).
     ``energy``: also the dissipated power ``P{k}`` (tyre slip + brake + drag work).
+    ``outputs``: for the output function (``mu{k}`` kept as names: they are reported).
     """
     L = [
-        f"iv = 1.0 / v{k} if v{k} > v_eps else inv_v_eps",
+        # the common case of every branch comes last (the fall-through of a failed test
+        # is one jump fewer in CPython's byte code)
+        f"iv = inv_v_eps if v{k} <= v_eps else 1.0 / v{k}",
         f"sf{k} = (v{k} - rf * wf{k}) * iv",
         f"sr{k} = (v{k} - rr * wr{k}) * iv",
-        f"if sf{k} >= 0.0:",
-        f"    muf{k} = t1f * (1.0 - exp(-t2f * sf{k})) - t3f * sf{k}",
-        "else:",
-        f"    muf{k} = -(t1f * (1.0 - exp(t2f * sf{k})) + t3f * sf{k})",
-        f"if sr{k} >= 0.0:",
-        f"    mur{k} = t1r * (1.0 - exp(-t2r * sr{k})) - t3r * sr{k}",
-        "else:",
-        f"    mur{k} = -(t1r * (1.0 - exp(t2r * sr{k})) + t3r * sr{k})",
     ]
+    mu_neg = {w: f"-(t1{w} * (1.0 - exp(t2{w} * s{w}{k})) + t3{w} * s{w}{k})" for w in "fr"}
+    mu_pos = {w: f"t1{w} * (1.0 - exp(-t2{w} * s{w}{k})) - t3{w} * s{w}{k}" for w in "fr"}
+    # in the kernel with relaxation mu feeds only dFx: written into it, not stored
+    inline_mu = relax and not outputs
+    if not inline_mu:
+        for w in "fr":
+            L += [f"if s{w}{k} < 0.0:", f"    mu{w}{k} = {mu_neg[w]}",
+                  "else:", f"    mu{w}{k} = {mu_pos[w]}"]
     if pitch:
         L += [  # spring-damper forces from the suspension compressions df, dr
             f"Fzf{k} = Wf + kf * df{k} + cf * dfd{k}",
@@ -101,10 +108,16 @@ def _rhs(k: str, pitch: bool, relax: bool, drag: bool, air: bool = False,
                     f"        P{w} = Fx{w}{k} * v{k}",
                     "    else:", f"        dw{w}{k} = n{w} * {iJ}",
                     f"        P{w} = Fx{w}{k} * (v{k} - {r} * w{w}{k}) + Tb{w}{k} * w{w}{k}"]
-        L += [f"if w{w}{k} > 0.0:"] + roll + ["else:"] + held
+        L += [f"if w{w}{k} <= 0.0:"] + held + ["else:"] + roll
     if energy:
         L += [f"P{k} = Pf + Pr" + (f" + cd * v{k} * v{k} * v{k}" if drag else "")]
-    if relax:
+    if relax and inline_mu:
+        for w in "fr":
+            L += [f"if s{w}{k} < 0.0:",
+                  f"    dFx{w}{k} = v{k} * inv_s{w} * (Fz{w}{k} * ({mu_neg[w]}) - Fx{w}{k})",
+                  "else:",
+                  f"    dFx{w}{k} = v{k} * inv_s{w} * (Fz{w}{k} * ({mu_pos[w]}) - Fx{w}{k})"]
+    elif relax:
         L += [f"dFxf{k} = v{k} * inv_sf * (Fzf{k} * muf{k} - Fxf{k})",
               f"dFxr{k} = v{k} * inv_sr * (Fzr{k} * mur{k} - Fxr{k})"]
     if pitch:
@@ -299,7 +312,7 @@ def source(pitch: bool, relax: bool, drag: bool, delay: bool = False,
            "        Tbf1, Tbr1 = Tb"]
     if air:
         out += ["        swr1 = swr"]
-    out += _indent(_rhs("1", pitch, relax, drag, air, False), 8)
+    out += _indent(_rhs("1", pitch, relax, drag, air, False, outputs=True), 8)
     out += ["        return (dv1, Fxf1, Fxr1, Fzf1, Fzr1, sf1, sr1, muf1, mur1)"]
     L += out
     L += ["    return run, outputs"]

@@ -4,7 +4,8 @@
              [--split-duration 1.0] [--max-file-size BYTES] [--flush-interval 0.2]
              [--ros-args -p use_sim_time:=true ...]
 
-Default selection: every topic under ``--namespace`` (``/moto``) plus ``/clock``. Topics
+Default selection: every topic under ``--namespace`` (default: the node's namespace if it
+was remapped with ``--ros-args -r __ns:=/ns``, else ``/moto``) plus ``/clock``. Topics
 are discovered as they appear (the graph is polled every 0.2 s) and subscribed *raw*, so
 the CDR bytes go to the bag unchanged; the QoS that the publishers offer is stored per
 topic (``offered_qos_profiles``), as rosbag2 does, and the subscription adapts to it
@@ -50,8 +51,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--topics", nargs="+", default=[], metavar="TOPIC",
                         help="record exactly these topics")
     parser.add_argument("--regex", default="", help="record topics matching this regex")
-    parser.add_argument("--namespace", default=DEFAULT_NAMESPACE,
-                        help="default selection: topics under this namespace, plus /clock")
+    parser.add_argument("--namespace", default="",
+                        help="default selection: topics under this namespace, plus /clock "
+                             "(default: the node's namespace, e.g. from -r __ns:=/run1, "
+                             f"else {DEFAULT_NAMESPACE})")
     parser.add_argument("-a", "--all", action="store_true", help="record every topic")
     parser.add_argument("--split-duration", type=float, default=1.0, metavar="S",
                         help="start a new file after S seconds of messages (0: never)")
@@ -244,7 +247,9 @@ def _record(node, options, stop, executor_type) -> int:
     except (WriterError, OSError) as exc:
         print(f"recorder: cannot create the bag: {exc}", file=sys.stderr)
         return 2
-    selection = TopicSelection(options.topics, options.regex, options.namespace, options.all)
+    namespace = options.namespace or (node.get_namespace() if node.get_namespace() != "/"
+                                      else DEFAULT_NAMESPACE)
+    selection = TopicSelection(options.topics, options.regex, namespace, options.all)
     recorder = Recorder(node, writer, selection, options.flush_interval)
     executor = executor_type(context=node.context)
     executor.add_node(node)

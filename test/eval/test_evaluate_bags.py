@@ -1,0 +1,61 @@
+"""Recorded lockstep runs: evaluate gives the offline figures, replay-check catches a gain
+change, the demo writes its report and figures, broken inputs get a clear error."""
+import json
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from moto_brake_eval.closed_loop import run_offline
+from moto_brake_eval.launch import launch
+from moto_brake_eval.metrics import evaluate
+
+ROOT = Path(__file__).resolve().parents[2]
+CLI = str(ROOT / "bin" / "moto-brake")
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    """One paper_steps run with GS-SOSM, recorded by `moto-brake launch` (4 processes)."""
+    bag = tmp_path_factory.mktemp("runs") / "gs_sosm"
+    result = launch("paper_steps", "gs_sosm", record=bag, progress=None,
+                    log_dir=bag.parent / "logs")
+    assert result.exit_code == 0, (result.status_message, result.logs)
+    return bag
+
+
+def cli(*args):
+    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
+
+
+def test_evaluate_reproduces_the_offline_figures(recorded, tmp_path):
+    out = cli("evaluate", recorded, "--json", tmp_path / "f.json", "--plots", tmp_path / "plots")
+    assert out.returncode == 0, out.stderr
+    bag_figures = json.loads((tmp_path / "f.json").read_text())["runs"][0]
+    offline = evaluate(run_offline("paper_steps", "gs_sosm"))
+    for key in ("rmse_front", "rmse_rear", "stop_distance_m", "lock_time_front_s",
+                "lock_time_rear_s", "rear_lift_time_s", "region_switches",
+                "torque_ripple_front", "torque_ripple_rear"):
+        assert bag_figures[key] == offline[key], key
+    assert bag_figures["stop_time_s"] == pytest.approx(offline["stop_time_s"], abs=1e-9)
+    assert bag_figures["controller"] == "gs_sosm" and bag_figures["jnorm"]["front"] == 100.0
+    for name in ("fig3_front.png", "fig3_rear.png", "fig4_jnorm.png"):
+        png = (tmp_path / "plots" / name).read_bytes()
+        assert png.startswith(b"\x89PNG") and len(png) > 20_000, name
+    assert "gs_sosm" in out.stdout and "J_s front" in out.stdout
+
+
+def test_replay_check_passes_and_catches_a_gain_change(recorded):
+    same = cli("replay-check", recorded)
+    assert same.returncode == 0, same.stdout + same.stderr
+    assert same.stdout.count("all identical") == 2
+    changed = cli("replay-check", recorded, "--wheel", "front", "--set",
+                  "front.V=[12000.0, 12000.0, 12000.0, 12000.0]")
+    assert changed.returncode == 1
+    assert "DIVERGED" in changed.stdout and "sample" in changed.stdout
+
+
+def test_evaluate_refuses_a_bag_that_is_not_a_run(tmp_path):
+    out = cli("evaluate", tmp_path / "nothing-here")
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert "nothing-here" in out.stderr
