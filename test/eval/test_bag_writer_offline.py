@@ -1,6 +1,5 @@
 """The split writer and reindexing without a ROS graph: file splits, the bag's state while
 recording, salvage of cut files, and our typestore."""
-import shutil
 
 import pytest
 

@@ -63,3 +63,38 @@ def spin_until(executor, predicate, timeout: float, what: str, nodes=()) -> None
     """The nodes' own spin loop (it serves the realtime simulator's wall deadlines)."""
     if not runner.spin_until(executor, predicate, timeout, nodes=nodes):
         raise TimeoutError(f"timed out after {timeout:.0f} s waiting for {what}")
+
+
+def run_composed(context, scenario: str, controller: str, mode: str = "lockstep",
+                 timeout: float = 300.0):
+    """Compose the graph in one process (the ``graph`` executable's nodes), run the scenario
+    to its end with a probe collecting every sample; returns (simulator, collector, wall s)."""
+    import time
+
+    from rclpy.experimental import EventsExecutor
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+
+    from moto_brake_eval.nodes.graph import compose
+
+    nodes = compose(context, scenario, controller, mode=mode,
+                    simulator_overrides=[Parameter("autostart", value=False)])
+    sim = nodes[0]
+    probe = Node(f"{mode}_probe", context=context)
+    collector = Collector(probe, intra=sim.intra)
+    executor = EventsExecutor(context=context)
+    for n in (*nodes, probe):
+        executor.add_node(n)
+    try:
+        spin_until(executor, lambda: collector.matched() and sim.graph_ready(), 20,
+                   "the graph to be matched", nodes=nodes)
+        sim.start()
+        wall0 = time.monotonic()
+        spin_until(executor, collector.finished, timeout, "the run to finish", nodes=nodes)
+        wall = time.monotonic() - wall0
+        spin_until(executor, collector.complete, 10, "the last samples", nodes=nodes)
+        return sim, collector, wall
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        for n in (*nodes, probe):
+            n.destroy_node()

@@ -1,44 +1,18 @@
 """Lockstep in one process reproduces the offline loop: same floats, every sample."""
 import numpy as np
 import pytest
-from rclpy.experimental import EventsExecutor
-from rclpy.node import Node
-from rclpy.parameter import Parameter
 
-from graph_run import Collector, spin_until
+from graph_run import run_composed
 from moto_brake_eval.closed_loop import run_offline
 from moto_brake_eval.metrics import evaluate
-from moto_brake_eval.nodes.graph import compose
 
 EXACT = ("rmse_front", "rmse_rear", "stop_distance_m", "lock_time_front_s", "lock_time_rear_s",
          "rear_lift_time_s", "region_switches", "torque_ripple_front", "torque_ripple_rear")
 
 
-def run_lockstep(context, scenario: str, controller: str):
-    nodes = compose(context, scenario, controller, simulator_overrides=[
-        Parameter("autostart", value=False)])
-    sim = nodes[0]
-    probe = Node("lockstep_probe", context=context)
-    collector = Collector(probe, intra=sim.intra)
-    executor = EventsExecutor(context=context)
-    for n in (*nodes, probe):
-        executor.add_node(n)
-    try:
-        spin_until(executor, lambda: collector.matched() and sim.graph_ready(), 20,
-                   "the graph to be matched")
-        sim.start()
-        spin_until(executor, collector.finished, 300, "the run to finish", nodes=nodes)
-        spin_until(executor, collector.complete, 10, "the last samples", nodes=nodes)
-        return sim, collector
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        for n in (*nodes, probe):
-            n.destroy_node()
-
-
 @pytest.mark.parametrize("controller", ["sosm", "gs_sosm", "fs_sosm"])
 def test_lockstep_paper_steps_equals_offline(rclpy_context, controller):
-    sim, collector = run_lockstep(rclpy_context, "paper_steps", controller)
+    sim, collector, _ = run_composed(rclpy_context, "paper_steps", controller)
     status = collector.status[-1]
     assert status.message and status.state == status.STATE_FINISHED, status.message
     assert status.missed_front == 0 and status.missed_rear == 0
