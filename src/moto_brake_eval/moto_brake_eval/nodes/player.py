@@ -104,8 +104,10 @@ class Player:
                 continue
             self.publishers[topic] = node.create_publisher(
                 cls, remaps.get(topic, topic), publisher_qos(qos.get(topic, ())))
-        if not self.publishers:
-            raise BagError(f"{options.bag}: nothing to play (no topic with an installed type)")
+        if not self.publishers or not self.info.message_count:
+            why = ("the bag holds no messages" if not self.info.message_count
+                   else "no topic with an installed type")
+            raise BagError(f"{options.bag}: nothing to play ({why})")
         self.clock_publisher = None
         if options.clock:
             if CLOCK_TOPIC in self.publishers:
