@@ -59,3 +59,35 @@ def test_evaluate_refuses_a_bag_that_is_not_a_run(tmp_path):
     out = cli("evaluate", tmp_path / "nothing-here")
     assert out.returncode == 2 and "Traceback" not in out.stderr
     assert "nothing-here" in out.stderr
+
+
+REFERENCE = ROOT / "bags" / "reference" / "fs_sosm_reference_steps"
+
+
+def test_reference_bag_is_small_and_complete():
+    size = sum(p.stat().st_size for p in REFERENCE.iterdir())
+    assert size <= 2 * 2**20
+    out = cli("info", REFERENCE)
+    assert out.returncode == 0
+    for topic in ("/moto/wheel_speeds", "/moto/controller_config/front", "/moto/vehicle_state"):
+        assert topic in out.stdout
+
+
+def test_replay_check_passes_on_the_reference_bag_and_flags_a_gain_change():
+    """The regression check: today's controller reproduces the recorded commands."""
+    same = cli("replay-check", REFERENCE)
+    assert same.returncode == 0, same.stdout + same.stderr
+    assert "front: 1200 commands replayed, all identical" in same.stdout
+    changed = cli("replay-check", REFERENCE, "--set", "rear.alpha_star=[0.4, 0.45, 0.28, 0.1]")
+    assert changed.returncode == 1 and "rear: DIVERGED" in changed.stdout
+    assert "front: 1200 commands replayed, all identical" in changed.stdout
+
+
+def test_evaluating_the_reference_bag_matches_the_offline_run(tmp_path):
+    out = cli("evaluate", REFERENCE, "--json", tmp_path / "ref.json")
+    assert out.returncode == 0, out.stderr
+    figures = json.loads((tmp_path / "ref.json").read_text())["runs"][0]
+    offline = evaluate(run_offline("reference_steps", "fs_sosm"))
+    assert figures["scenario"] == "reference_steps"
+    for key in ("rmse_front", "rmse_rear", "stop_distance_m", "region_switches"):
+        assert figures[key] == offline[key], key

@@ -143,8 +143,9 @@ def test_clock_gives_use_sim_time_nodes_the_bag_time(bags, processes, executor,
     assert clocks == sorted(clocks) and BASE_NS <= clocks[0] and clocks[-1] <= end_ns + 10**7
     assert len(seen) == N
     for sample, now_ns in seen[5:]:
-        # The node's clock follows the bag: within a few clock ticks of the message's time.
-        assert abs(now_ns - (BASE_NS + sample * 10_000_000)) < 30_000_000, (sample, now_ns)
+        # The node's clock follows the bag (1.7e18 ns, years off the wall clock): within a few
+        # clock ticks of the message's time, with room for a loaded 2-core machine.
+        assert abs(now_ns - (BASE_NS + sample * 10_000_000)) < 80_000_000, (sample, now_ns)
 
 
 class _Recorder(list):

@@ -37,3 +37,17 @@ def test_pending_samples_are_bounded():
     for k in range(10 * SampleAssembler.MAX_PENDING):
         sync.wheel(k, 0, 1.0, True)
     assert len(sync._pending) <= SampleAssembler.MAX_PENDING
+
+
+def test_sample_zero_after_a_run_starts_a_new_run():
+    restarts = []
+    sync = SampleAssembler(sync_setpoint=True, on_restart=lambda: restarts.append(1))
+    for k in range(3):
+        sync.setpoint(k, 0.1)
+        sync.vehicle(k, 20.0, True)
+        assert sync.wheel(k, 0, 60.0, True).sample == k
+    # the simulator was reset: sample 0 again, set-point first
+    assert sync.setpoint(0, 0.05) is None and restarts == [1]
+    sync.vehicle(0, 30.0, True)
+    ready = sync.wheel(0, 0, 90.0, True)
+    assert ready.sample == 0 and ready.slip_setpoint == 0.05 and restarts == [1]

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from conftest import pi_slip_torques
+from sim_helpers import pi_slip_torques
 from moto_brake_sim.errors import ModelError
 from moto_brake_sim.model import MotorcycleModel
 from moto_brake_sim.params import RoadProfile, static_loads

@@ -5,7 +5,8 @@ vehicle speed of that same sample (and, with ``sync_setpoint``, the set-point th
 simulator published for it). DDS does not order messages across topics, so pairing by
 sample index, not by arrival, is what makes a lockstep run reproduce the offline loop.
 Older incomplete samples are dropped once a newer one completes: a controller never
-answers a sample out of order.
+answers a sample out of order. A message of sample 0 after later samples starts a new run
+(the simulator was reset): the assembler starts afresh and calls ``on_restart``.
 """
 from __future__ import annotations
 
@@ -27,15 +28,21 @@ class SampleAssembler:
 
     MAX_PENDING = 64  # samples kept while waiting for their partners (~64 ms at 1 kHz)
 
-    def __init__(self, sync_setpoint: bool, default_setpoint: float = 0.0):
+    def __init__(self, sync_setpoint: bool, default_setpoint: float = 0.0,
+                 on_restart=None):
         self.sync_setpoint = sync_setpoint
+        self.on_restart = on_restart
         self.latest_setpoint = float(default_setpoint)
         self.last_answered = -1
         self._pending: dict[int, list] = {}
 
     def _slot(self, sample: int) -> list | None:
         if sample <= self.last_answered:
-            return None  # late message of a sample already answered or skipped
+            if sample != 0:
+                return None  # late message of a sample already answered or skipped
+            self.reset()  # sample 0 again: a new run
+            if self.on_restart is not None:
+                self.on_restart()
         slot = self._pending.get(sample)
         if slot is None:
             if len(self._pending) >= self.MAX_PENDING:

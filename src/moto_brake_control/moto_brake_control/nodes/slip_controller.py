@@ -110,7 +110,8 @@ class SlipControllerNode(Node):
         self.core = SlipController(self.config, self.wheel, wheel_radius=radius)
         self.controller_code = CONTROLLER_CODES[self.config.controller]
         self.wheel_code = WHEELS.index(self.wheel)
-        self.sync = SampleAssembler(self.sync_setpoint, default_setpoint)
+        self.sync = SampleAssembler(self.sync_setpoint, default_setpoint,
+                                    on_restart=self._new_run)
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
         qos = control_qos()
@@ -198,9 +199,6 @@ class SlipControllerNode(Node):
     # ---------------------------------------------------------------- samples
     def _on_input(self, ready, msg) -> None:
         if ready is None:
-            if msg.sample == 0 and self.sync.last_answered > 0 and \
-                    isinstance(msg, WheelSpeeds):
-                self._new_run()
             return
         self._last_input = ready
         self._last_good_time = self.get_clock().now().nanoseconds
@@ -212,7 +210,7 @@ class SlipControllerNode(Node):
         # The simulator restarted at sample 0: a new run, the controller starts afresh.
         self.get_logger().info("sample index went back to 0: new run, controller reset")
         self.core.reset()
-        self.sync.reset()
+        self._last_input = None
 
     def _watchdog(self) -> None:
         last = self._last_input
