@@ -1,5 +1,6 @@
 """Nodes started by hand: a ROS parameters file, `moto-brake param`, clean exit on
 SIGINT/SIGTERM, and `moto-brake launch` reporting a process that fails."""
+import re
 import signal
 import subprocess
 from pathlib import Path
@@ -59,5 +60,5 @@ def test_startup_refusal_names_the_rule(processes):
 def test_launch_reports_a_failing_process():
     out = cli("launch", "paper_steps", "--controller", "no_such_controller", timeout=120)
     assert out.returncode == 1
-    assert "controller_front exited with status 2" in out.stdout + out.stderr
+    assert re.search(r"controller_(front|rear) exited with status 2", out.stdout + out.stderr)
     assert "no_such_controller" in out.stderr

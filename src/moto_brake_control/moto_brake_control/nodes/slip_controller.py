@@ -96,8 +96,8 @@ class SlipControllerNode(Node):
                 read_only=True)).value
         default_setpoint = self.declare_parameter(
             "default_setpoint", 0.1, _descriptor(
-                "set-point used before any is received (sync_setpoint false)", 0.0, 0.99)
-        ).value
+                "set-point used before any is received (sync_setpoint false)", 0.0, 0.99,
+                read_only=True)).value
         self.stale_timeout = self.declare_parameter(
             "stale_timeout", 0.05, _descriptor(
                 "age [s] of the last complete sample that trips the watchdog", 1e-3, 10.0)
@@ -175,6 +175,9 @@ class SlipControllerNode(Node):
     def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
         gain_names = {spec.name for spec in PARAMETERS}
         changes = {p.name: p.value for p in params if p.name in gain_names}
+        for p in params:
+            if p.name == "stale_timeout":
+                self.stale_timeout = p.value  # the watchdog reads it at every check
         if not changes:
             return SetParametersResult(successful=True)
         try:

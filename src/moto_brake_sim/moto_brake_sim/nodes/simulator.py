@@ -127,14 +127,17 @@ class SimulatorNode(Node):
                       [SlipSetpoint(wheel=i) for i in range(2)], ClockMsg())
         self._reset_run()
         self.create_timer(0.1, self._publish_status, clock=self._steady)
-        self.create_timer(self.answer_timeout / 4 if self.answer_timeout > 0 else 0.05,
-                          self._check_progress, clock=self._steady)
+        # start-up, answer time-outs and open-loop runs are driven from here
+        self.create_timer(min(0.02, self.answer_timeout / 4) if self.answer_timeout > 0
+                          else 0.02, self._check_progress, clock=self._steady)
         self.get_logger().info(
             f"scenario {self.scenario.name!r}, {self.mode}, dt = {self.dt:g} s, controllers "
             f"{self.controllers or 'none (open loop)'}")
 
     # ------------------------------------------------------------------ parameters
-    def _param(self, name, default, text, read_only=False):
+    def _param(self, name, default, text, read_only=True):
+        # Every simulator parameter is read when the node starts: a change at run time
+        # would be silently ignored, so ROS refuses it (read-only) and says so.
         return self.declare_parameter(
             name, default, ParameterDescriptor(description=text, read_only=read_only)).value
 
