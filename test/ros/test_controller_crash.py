@@ -11,7 +11,7 @@ from test_lockstep_processes import request_start, start_graph
 
 
 def test_front_controller_killed_and_restarted(rclpy_context, processes):
-    start_graph(processes, "gs_sosm", simulator_params={"answer_timeout": 0.1,
+    start_graph(processes, "gs_sosm", simulator_params={"answer_timeout": 0.5,
                                                          "max_misses": 0})
     front = processes.processes[0]
     node = Node("crash_probe", context=rclpy_context)
