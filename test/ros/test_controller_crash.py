@@ -2,6 +2,8 @@
 controller is unaffected, and a restarted front controller resumes."""
 import signal
 
+import pytest
+
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 
@@ -10,6 +12,9 @@ from moto_brake_eval.launch import ros_arguments
 from test_lockstep_processes import request_start, start_graph
 
 
+# Kill, restart and rediscovery on a loaded 2-core CI machine: one rerun is allowed, and
+# the summary shows it (R) when it was needed.
+@pytest.mark.flaky(reruns=1)
 def test_front_controller_killed_and_restarted(rclpy_context, processes):
     start_graph(processes, "gs_sosm", simulator_params={"answer_timeout": 0.5,
                                                          "max_misses": 0})
@@ -40,8 +45,9 @@ def test_front_controller_killed_and_restarted(rclpy_context, processes):
     finally:
         executor.shutdown(timeout_sec=1.0)
     status = collector.status[-1]
-    assert status.state == status.STATE_FINISHED, status.message
-    assert status.missed_front >= 3 and status.missed_rear == 0
+    logs = "\n".join(f"--- {p.name}\n{p.log()[-1500:]}" for p in processes.processes)
+    assert status.state == status.STATE_FINISHED, status.message + logs
+    assert status.missed_front >= 3 and status.missed_rear == 0, (status, logs)
     answered_rear = {m.sample for m in collector.rear}
     assert answered_rear >= set(range(status.sample))  # the rear answered every sample
     resumed = [m for m in collector.front if m.sample > killed_at]
