@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import copy
 
+from std_msgs.msg import String
+
 from moto_brake_msgs.msg import SimulatorStatus, SlipControllerState, VehicleState
 
 from moto_brake_eval.records import by_sample, record_from_messages
@@ -40,8 +42,16 @@ class Collector:
                                      self.status.append, status_qos()),
         ]
 
+        # The controllers' latched configurations: once both came in, their participants and
+        # ours have matched endpoints both ways, not only as seen from here.
+        self.configs = {}
+        for wheel in ("front", "rear"):
+            self.subs.append(node.create_subscription(
+                String, f"{namespace}/controller_config/{wheel}",
+                lambda m, w=wheel: self.configs.__setitem__(w, m.data), status_qos()))
+
     def matched(self) -> bool:
-        return all(s.get_publisher_count() > 0 for s in self.subs)
+        return all(s.get_publisher_count() > 0 for s in self.subs) and len(self.configs) == 2
 
     def finished(self) -> bool:
         return bool(self.status) and self.status[-1].state in DONE

@@ -43,8 +43,18 @@ class Driver:
         wait_for_publishers(self.executor, st)
         wait_for_publishers(self.executor, cmd)
         self.k = 0
+        # Matched as seen from here is not matched both ways: warm up until an answer
+        # comes back (each try is a new sample; the controller ignores repeats).
+        for _ in range(40):
+            try:
+                self.send(timeout=0.5)
+                break
+            except TimeoutError:
+                continue
+        self.states.clear()
+        self.commands.clear()
 
-    def send(self, v=25.0, slip=0.08, setpoint=0.1, valid=True, wheel=None):
+    def send(self, v=25.0, slip=0.08, setpoint=0.1, valid=True, wheel=None, timeout=5.0):
         k = self.k
         w = v * (1.0 - slip) / R_FRONT if wheel is None else wheel
         self.sp.publish(SlipSetpoint(sample=k, wheel=0, slip=setpoint))
@@ -53,8 +63,11 @@ class Driver:
                                     rear_valid=True))
         self.k += 1
         n = len(self.states)
-        spin_until(self.executor, lambda: len(self.states) > n, 5, f"the answer to {k}")
-        return self.states[-1]
+        # the answer to k (the watchdog may report stale input in between: not an answer)
+        answers = lambda: [m for m in self.states[n:]  # noqa: E731
+                           if m.sample == k and not m.fault_flags & m.FAULT_STALE]
+        spin_until(self.executor, lambda: bool(answers()), timeout, f"the answer to {k}")
+        return answers()[0]
 
     def close(self):
         self.executor.shutdown(timeout_sec=1.0)

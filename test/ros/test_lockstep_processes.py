@@ -20,6 +20,7 @@ def start_graph(processes, controller, simulator_params=None, controller_params=
     return processes.start_node("simulator", "moto_brake_sim", "simulator",
                                 ros_arguments("/moto", "simulator", {
                                     "scenario": "paper_steps", "autostart": False,
+                                    "extra_subscribers": 1,  # our probe
                                     **(simulator_params or {})}))
 
 

@@ -1,7 +1,6 @@
 """Every message type crosses Fast DDS from this process to another and back, field-equal."""
+import time
 from pathlib import Path
-
-import pytest
 
 from harness import spin_until, wait_for_publishers, wait_for_subscribers
 from msg_fixtures import message_types, populated
@@ -43,12 +42,19 @@ def test_every_message_round_trips_through_another_process(rclpy_context, execut
         wait_for_publishers(executor, sub)
     sent = {name: populated(msg_type, seed=i)
             for i, (name, msg_type) in enumerate(sorted(message_types().items()))}
-    for name, msg in sent.items():
-        pubs[name].publish(msg)
-    try:
-        spin_until(executor, lambda: len(received) == len(sent), 10.0, "all echoed messages")
-    except TimeoutError:
-        pytest.fail(f"missing echoes: {sorted(set(sent) - set(received))}\n{echo.log()}")
+    # Matching seen from our side does not mean the echo's writer has matched our reader
+    # yet (discovery is not symmetric): send again what has not come back.
+    deadline = time.monotonic() + 20.0
+    while len(received) < len(sent) and time.monotonic() < deadline:
+        for name, msg in sent.items():
+            if name not in received:
+                pubs[name].publish(msg)
+        try:
+            spin_until(executor, lambda: len(received) == len(sent), 0.5, "echoes")
+        except TimeoutError:
+            pass
+    missing = sorted(set(sent) - set(received))
+    assert not missing, f"missing echoes: {missing}\n{echo.log()}"
     for name, msg in sent.items():
         assert received[name] == msg, f"{name} changed on the way: {received[name]} != {msg}"
     assert echo.running, echo.log()

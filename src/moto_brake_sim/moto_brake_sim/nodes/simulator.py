@@ -86,8 +86,8 @@ class SimulatorNode(Node):
         self.autostart = p("autostart", True, "start once the controllers are matched "
                            "(false: wait for ~/start, then for the controllers)")
         self.extra_subscribers = p("extra_subscribers", 0, "the start also waits for this "
-                                   "many subscribers of every topic we publish beyond the "
-                                   "controllers (e.g. a recorder)")
+                                   "many subscribers of vehicle_state and status (e.g. a "
+                                   "recorder)")
         self.exit_on_finish = p("exit_on_finish", False, "exit (status 0, or 1 on failure) "
                                 "when the run ends")
         self.publish_clock = p("publish_clock", True, "publish /clock (sim time)")
@@ -186,19 +186,20 @@ class SimulatorNode(Node):
         self._publish_sample()
 
     def graph_ready(self) -> bool:
-        """Every expected controller and extra subscriber is matched (autostart)."""
-        n = sum(self._expected) + self.extra_subscribers
+        """Every expected controller is matched, and ``extra_subscribers`` observers of the
+        ground truth and the status (a recorder, a test probe): the start waits for it."""
+        n = sum(self._expected)
         if self.wheel_pub.get_subscription_count() < n or \
                 self.speed_pub.get_subscription_count() < n:
             return False
-        for pub in (self.truth_pub, self.clock_pub, self.status_pub):
+        for pub in (self.truth_pub, self.status_pub):
             if pub.get_subscription_count() < self.extra_subscribers:
                 return False
         for i, expected in enumerate(self._expected):
             if expected and self.command_subs[i].get_publisher_count() < 1:
                 return False
             if expected and self.publish_setpoints and \
-                    self.setpoint_pubs[i].get_subscription_count() < 1 + self.extra_subscribers:
+                    self.setpoint_pubs[i].get_subscription_count() < 1:
                 return False
         return True
 
