@@ -6,7 +6,6 @@ end from ``status``. The control period is the spacing of the sample stamps.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -108,22 +107,3 @@ def run_labels(runs: list[BagRun]) -> list[str]:
     names = [run.record.controller or run.path.name for run in runs]
     return [name if names.count(name) == 1 else f"{name} ({run.path.name})"
             for name, run in zip(names, runs)]
-
-
-def format_table(figures: list[dict]) -> str:
-    """The evaluation table printed by ``evaluate`` / ``compare`` / the demo."""
-    head = (f"{'run':<24}{'J_s front':>11}{'J_s rear':>10}{'Jn front':>9}{'Jn rear':>8}"
-            f"{'stop [m]':>10}{'stop [s]':>9}{'lock f/r [s]':>14}{'lift [s]':>9}"
-            f"{'ripple f':>10}{'switches':>9}")
-    lines = [head, "-" * len(head)]
-    for f in figures:
-        jn = f.get("jnorm", {})
-        lines.append(
-            f"{f.get('label', f.get('controller', '')):<24}{f['rmse_front']:>11.5f}"
-            f"{f['rmse_rear']:>10.5f}{jn.get('front', math.nan):>9.1f}"
-            f"{jn.get('rear', math.nan):>8.1f}{f['stop_distance_m']:>10.2f}"
-            f"{f['stop_time_s']:>9.3f}"
-            f"{f['lock_time_front_s']:>7.3f}/{f['lock_time_rear_s']:<6.3f}"
-            f"{f['rear_lift_time_s']:>9.3f}{f['torque_ripple_front']:>10.1f}"
-            f"{f['region_switches']:>9d}")
-    return "\n".join(lines)

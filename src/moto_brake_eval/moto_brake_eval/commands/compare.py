@@ -17,6 +17,7 @@ def compare(scenario: str, controllers=CONTROLLERS, configs: dict | None = None)
     results = {}
     for name in controllers:
         _, fig = run_one(scenario, name, (configs or {}).get(name))
+        fig["label"] = name
         results[name] = fig
     jn = normalise(results)
     for name in controllers:
@@ -24,23 +25,6 @@ def compare(scenario: str, controllers=CONTROLLERS, configs: dict | None = None)
         results[name]["jnorm_rear"] = jn[name]["rear"]
         results[name]["jnorm"] = jn[name]
     return {"scenario": scenario, "controllers": results}
-
-
-def format_table(out: dict) -> str:
-    rows = [("controller", "J_s front", "J_s rear", "J_norm f", "J_norm r", "stop [m]", "stop [s]",
-             "lock f [s]", "lock r [s]", "lift [s]", "switches", "ripple f", "ripple r", "RTF")]
-    for name, f in out["controllers"].items():
-        rows.append((name, f"{f['rmse_front']:.5f}", f"{f['rmse_rear']:.5f}",
-                     f"{f['jnorm_front']:.1f}", f"{f['jnorm_rear']:.1f}",
-                     f"{f['stop_distance_m']:.2f}", f"{f['stop_time_s']:.3f}",
-                     f"{f['lock_time_front_s']:.3f}", f"{f['lock_time_rear_s']:.3f}",
-                     f"{f['rear_lift_time_s']:.3f}", str(f["region_switches"]),
-                     f"{f['torque_ripple_front']:.1f}", f"{f['torque_ripple_rear']:.1f}",
-                     f"{f['realtime_factor']:.1f}"))
-    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
-    lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in rows]
-    lines.insert(1, "-" * len(lines[0]))
-    return "\n".join(lines)
 
 
 def _handler(args) -> int:
@@ -54,8 +38,10 @@ def _handler(args) -> int:
     except ControllerConfigError as exc:
         print(f"compare: refused: {exc}", file=sys.stderr)
         return 2
+    from moto_brake_eval.report import format_table
+
     print(f"scenario {args.scenario}")
-    print(format_table(out))
+    print(format_table(list(out["controllers"].values())))
     if args.json:
         write_json(args.json, out)
     return 0

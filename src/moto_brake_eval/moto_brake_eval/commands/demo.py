@@ -26,7 +26,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from moto_brake_eval.evaluation import evaluate_bags, format_table
+    from moto_brake_eval.evaluation import evaluate_bags
+    from moto_brake_eval.report import format_table
     from moto_brake_eval.launch import launch
     from moto_brake_eval.plots import write_all
 

@@ -24,7 +24,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from moto_brake_eval.bag.errors import BagError
-    from moto_brake_eval.evaluation import evaluate_bags, format_table
+    from moto_brake_eval.evaluation import evaluate_bags
+    from moto_brake_eval.report import format_table
 
     try:
         runs, jnorm = evaluate_bags(args.bags, args.namespace)
