@@ -10,11 +10,14 @@
 """
 from __future__ import annotations
 
+import contextlib
+import subprocess
 import time
 from pathlib import Path
 from typing import Callable
 
 from moto_brake_eval.processes import ManagedProcess, ProcessGroup  # noqa: F401 (re-export)
+from moto_brake_sim import ros_env
 
 ROOT = Path(__file__).resolve().parent.parent
 DISCOVERY_TIMEOUT = 20.0
@@ -42,3 +45,32 @@ def wait_for_publishers(executor, subscription, count: int = 1,
     """Wait until ``subscription`` is matched with at least ``count`` publishers."""
     spin_until(executor, lambda: subscription.get_publisher_count() >= count, timeout,
                f"{count} publisher(s) on {subscription.topic_name}")
+
+
+def moto_brake(*args, timeout: float = 120.0) -> subprocess.CompletedProcess:
+    """Run ``bin/moto-brake`` as a user would; text output captured."""
+    return subprocess.run([str(ROOT / "bin" / "moto-brake"), *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout,
+                          env=ros_env.child_environment(), cwd=str(ROOT))
+
+
+@contextlib.contextmanager
+def ros_session(log_dir: Path, node_name: str):
+    """For module-scoped fixtures: (child processes, executor, node) in a context of their
+    own; everything is stopped and shut down afterwards."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+
+    group = ProcessGroup(log_dir=log_dir)
+    context = Context()
+    rclpy.init(context=context)
+    executor = SingleThreadedExecutor(context=context)
+    try:
+        node = rclpy.create_node(node_name, context=context)
+        executor.add_node(node)
+        yield group, executor, node
+    finally:
+        group.stop_all()
+        executor.shutdown()
+        rclpy.shutdown(context=context)

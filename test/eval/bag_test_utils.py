@@ -1,22 +1,15 @@
 """Helpers for the bag tests: write bags from rclpy messages, run the CLI, compare fields."""
 from __future__ import annotations
 
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-from moto_brake_sim import ros_env
+
+from harness import moto_brake  # noqa: E402,F401 (the CLI runner, shared)
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "test" / "ros"))  # msg_fixtures (populated messages)
-
-
-def moto_brake(*args: str, timeout: float = 60.0) -> subprocess.CompletedProcess:
-    """Run ``bin/moto-brake`` as a user would; text output captured."""
-    return subprocess.run([str(ROOT / "bin" / "moto-brake"), *map(str, args)],
-                          capture_output=True, text=True, timeout=timeout,
-                          env=ros_env.child_environment(), cwd=str(ROOT))
 
 
 def ros_type_name(msg) -> str:

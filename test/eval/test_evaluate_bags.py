@@ -1,17 +1,16 @@
 """Recorded lockstep runs: evaluate gives the offline figures, replay-check catches a gain
-change, the demo writes its report and figures, broken inputs get a clear error."""
+change, the reference bag holds up, broken inputs get a clear error."""
 import json
-import subprocess
 from pathlib import Path
 
 import pytest
 
+from harness import moto_brake as cli
 from moto_brake_eval.closed_loop import run_offline
 from moto_brake_eval.launch import launch
 from moto_brake_eval.metrics import evaluate
 
 ROOT = Path(__file__).resolve().parents[2]
-CLI = str(ROOT / "bin" / "moto-brake")
 
 
 @pytest.fixture(scope="module")
@@ -24,8 +23,6 @@ def recorded(tmp_path_factory):
     return bag
 
 
-def cli(*args):
-    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
 
 
 def test_evaluate_reproduces_the_offline_figures(recorded, tmp_path):

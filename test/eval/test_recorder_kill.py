@@ -19,23 +19,14 @@ RUN_S = 2.6
 
 @pytest.fixture(scope="module")
 def killed(tmp_path_factory):
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-    from harness import ProcessGroup
+    from harness import ros_session
     from moto_brake_msgs.msg import WheelSpeeds
 
     tmp = tmp_path_factory.mktemp("killed")
     bag = tmp / "bag"
-    group = ProcessGroup(log_dir=tmp)
-    context = Context()
-    rclpy.init(context=context)
-    executor = SingleThreadedExecutor(context=context)
-    try:
-        node = rclpy.create_node("kill_test_publisher", context=context)
-        executor.add_node(node)
+    with ros_session(tmp, "kill_test_publisher") as (group, executor, node):
         pub = node.create_publisher(WheelSpeeds, "/moto/wheel_speeds",
                                     QoSProfile(depth=1000,
                                                reliability=ReliabilityPolicy.RELIABLE))
@@ -54,10 +45,6 @@ def killed(tmp_path_factory):
         recorder.stop(sig=signal.SIGKILL)
         assert recorder.popen.returncode == -signal.SIGKILL
         yield bag, sent_at, killed_at
-    finally:
-        group.stop_all()
-        executor.shutdown()
-        rclpy.shutdown(context=context)
 
 
 def _samples(bag):

@@ -22,22 +22,14 @@ PERIOD = 0.05        # s between rounds: 0.6 s of recording, several 0.2 s split
 def recorded(tmp_path_factory):
     """(bag path, {topic: [published rclpy messages]}, recorder exit code, recorder log)."""
     import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
 
-    from harness import ProcessGroup
+    from harness import ros_session
 
     tmp = tmp_path_factory.mktemp("recorded")
     bag = tmp / "bag"
-    group = ProcessGroup(log_dir=tmp)
-    context = Context()
-    rclpy.init(context=context)
-    executor = SingleThreadedExecutor(context=context)
-    try:
-        node = rclpy.create_node("readers_test_publisher", context=context)
-        executor.add_node(node)
+    with ros_session(tmp, "readers_test_publisher") as (group, executor, node):
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
         pubs = {f"/moto/test/{name}": node.create_publisher(cls, f"/moto/test/{name}", qos)
@@ -66,10 +58,6 @@ def recorded(tmp_path_factory):
                 assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=5.0)), topic
         code = recorder.stop(timeout=15.0)
         yield bag, {t: m for t, m in sent.items() if t != "/elsewhere"}, code, recorder.log()
-    finally:
-        group.stop_all()
-        executor.shutdown()
-        rclpy.shutdown(context=context)
 
 
 def test_recorder_finalises_on_sigint(recorded):

@@ -2,21 +2,17 @@
 SIGINT/SIGTERM, and `moto-brake launch` reporting a process that fails."""
 import re
 import signal
-import subprocess
 from pathlib import Path
 
 import pytest
 
+from harness import moto_brake as cli
 from moto_brake_eval.launch import ros_arguments
 
 ROOT = Path(__file__).resolve().parents[2]
-CLI = str(ROOT / "bin" / "moto-brake")
 NODE = "/moto/slip_controller_front"
 
 
-def cli(*args, timeout=60):
-    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True,
-                          timeout=timeout)
 
 
 @pytest.fixture
