@@ -4,28 +4,19 @@ import signal
 
 import pytest
 
-from rclpy.experimental import EventsExecutor
-from rclpy.node import Node
-
-from graph_run import Collector, spin_until
+from graph_run import spin_until
 from moto_brake_eval.launch import ros_arguments
-from test_lockstep_processes import request_start, start_graph
+from test_lockstep_processes import probed_run
 
 
 # Kill, restart and rediscovery on a loaded 2-core CI machine: one rerun is allowed, and
 # the summary shows it (R) when it was needed.
 @pytest.mark.flaky(reruns=1)
 def test_front_controller_killed_and_restarted(rclpy_context, processes):
-    start_graph(processes, "gs_sosm", simulator_params={"answer_timeout": 0.5,
-                                                         "max_misses": 0})
-    front = processes.processes[0]
-    node = Node("crash_probe", context=rclpy_context)
-    executor = EventsExecutor(context=rclpy_context)
-    executor.add_node(node)
-    collector = Collector(node)
-    try:
-        spin_until(executor, collector.matched, 30, "the graph's publishers")
-        request_start(executor, node)
+    with probed_run(rclpy_context, processes, "gs_sosm", {"answer_timeout": 0.5,
+                                                           "max_misses": 0}) as run:
+        executor, _node, collector = run
+        front = processes.processes[0]
         spin_until(executor, lambda: len(collector.front) > 500, 60, "500 answered samples")
         front.send(signal.SIGKILL)
         front.popen.wait(10)
@@ -42,8 +33,6 @@ def test_front_controller_killed_and_restarted(rclpy_context, processes):
         last = collector.status[-1].sample - 1
         spin_until(executor, lambda: collector.front[-1].sample >= last and
                    collector.rear[-1].sample >= last, 10, "the states of the last sample")
-    finally:
-        executor.shutdown(timeout_sec=1.0)
     status = collector.status[-1]
     logs = "\n".join(f"--- {p.name}\n{p.log()[-1500:]}" for p in processes.processes)
     assert status.state == status.STATE_FINISHED, status.message + logs

@@ -1,4 +1,6 @@
 """The three executables as separate processes, lockstep: same floats as the offline loop."""
+import contextlib
+
 import numpy as np
 import pytest
 from rclpy.experimental import EventsExecutor
@@ -20,8 +22,23 @@ def start_graph(processes, controller, simulator_params=None, controller_params=
     return processes.start_node("simulator", "moto_brake_sim", "simulator",
                                 ros_arguments("/moto", "simulator", {
                                     "scenario": "paper_steps", "autostart": False,
-                                    "extra_subscribers": 1,  # our probe
                                     **(simulator_params or {})}))
+
+
+@contextlib.contextmanager
+def probed_run(rclpy_context, processes, controller, simulator_params=None):
+    """The graph as processes with our probe matched, started: (executor, node, collector)."""
+    start_graph(processes, controller, {"extra_subscribers": 1, **(simulator_params or {})})
+    node = Node("processes_probe", context=rclpy_context)
+    executor = EventsExecutor(context=rclpy_context)
+    executor.add_node(node)
+    collector = Collector(node)
+    try:
+        spin_until(executor, collector.matched, 30, "the graph's publishers")
+        request_start(executor, node)
+        yield executor, node, collector
+    finally:
+        executor.shutdown(timeout_sec=1.0)
 
 
 def request_start(executor, node):
@@ -34,20 +51,11 @@ def request_start(executor, node):
 
 @pytest.mark.parametrize("controller", ["sosm", "fs_sosm"])
 def test_separate_processes_reproduce_offline(rclpy_context, processes, controller):
-    start_graph(processes, controller)
-    node = Node("lockstep_processes_probe", context=rclpy_context)
-    executor = EventsExecutor(context=rclpy_context)
-    executor.add_node(node)
-    collector = Collector(node)
-    try:
-        spin_until(executor, collector.matched, 30, "the graph's publishers")
-        request_start(executor, node)
+    with probed_run(rclpy_context, processes, controller) as (executor, _node, collector):
         spin_until(executor, collector.finished, 300, "the run to finish")
         status = collector.status[-1]
         assert status.state == status.STATE_FINISHED, status.message
         spin_until(executor, collector.complete, 10, "the last samples")
-    finally:
-        executor.shutdown(timeout_sec=1.0)
     assert status.missed_front == 0 and status.missed_rear == 0
     offline = run_offline("paper_steps", controller)
     ros = collector.record(offline.dt, scenario="paper_steps", controller=controller,
