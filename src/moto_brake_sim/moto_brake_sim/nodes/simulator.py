@@ -15,8 +15,9 @@ Modes
   (:mod:`moto_brake_eval.closed_loop`). A controller that does not answer within
   ``answer_timeout`` wall seconds: its last command is held, the miss is counted and
   reported, and after ``max_misses`` misses in a row the run fails with a clear error.
-- ``realtime``: a wall-clock timer at the control rate advances the model with the latest
-  command of each wheel; tick jitter, command latency and missed ticks are measured and
+- ``realtime``: at every control-period deadline of the wall clock (the spin loop wakes
+  the node: :meth:`SimulatorNode.wall_deadline`) the model advances with the latest
+  command of each wheel; tick lateness, command latency and missed ticks are measured and
   published in ``status``.
 
 The model, sensors and scenario are :class:`moto_brake_sim.simulation.Simulation`; this node
@@ -238,10 +239,10 @@ class SimulatorNode(Node):
         self.answered = [not e for e in self._expected]
         now = time.monotonic()
         self._published_at = now
-        self._sent_at[k] = now
-        if len(self._sent_at) > 2000:
-            for old in [j for j in self._sent_at if j < k - 1000]:
-                del self._sent_at[old]
+        if self.mode == "realtime":
+            # realtime commands answer older samples too: keep when each went out
+            self._sent_at[k] = now
+            self._sent_at.pop(k - 1000, None)
         self.wheel_pub.publish(ws)  # last: the wheel speeds complete a controller's input
 
     def _fill_truth(self, msg: VehicleState, stamp: Time, k: int) -> None:
