@@ -44,12 +44,9 @@ def _context():
     return context
 
 
-def _spin_until(executor, predicate, timeout):
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise TimeoutError("bench run did not finish")
-        executor.spin_once(timeout_sec=0.05)
+def _spin_until(executor, predicate, timeout, nodes=()):
+    if not runner.spin_until(executor, predicate, timeout, nodes=nodes):
+        raise TimeoutError("bench run did not finish")
 
 
 def in_process(scenario: str, controller: str, mode: str) -> dict:
@@ -69,8 +66,7 @@ def in_process(scenario: str, controller: str, mode: str) -> dict:
         gc.freeze()
         cpu0, wall0 = time.process_time(), time.monotonic()
         sim.start()
-        if not runner.spin_until(executor, lambda: sim.state in DONE, 600, nodes=nodes):
-            raise TimeoutError("bench run did not finish")
+        _spin_until(executor, lambda: sim.state in DONE, 600, nodes)
         cpu, wall = time.process_time() - cpu0, time.monotonic() - wall0
         status = sim.status()
     finally:

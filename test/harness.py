@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import contextlib
 import subprocess
-import time
 from pathlib import Path
 from typing import Callable
 
@@ -24,13 +23,16 @@ DISCOVERY_TIMEOUT = 20.0
 
 
 def spin_until(executor, predicate: Callable[[], bool], timeout: float,
-               what: str = "condition") -> None:
-    """Spin ``executor`` until ``predicate()`` holds; fail with ``what`` after ``timeout`` s."""
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise TimeoutError(f"timed out after {timeout:.1f} s waiting for {what}")
-        executor.spin_once(timeout_sec=0.02)
+               what: str = "condition", nodes=()) -> None:
+    """Spin ``executor`` until ``predicate()`` holds; fail with ``what`` after ``timeout`` s.
+
+    The nodes' own spin loop (:func:`moto_brake_sim.nodes.runner.spin_until`): it also serves
+    the realtime simulator's wall deadlines and intra-process deliveries of ``nodes``.
+    """
+    from moto_brake_sim.nodes import runner
+
+    if not runner.spin_until(executor, predicate, timeout, nodes=nodes):
+        raise TimeoutError(f"timed out after {timeout:.1f} s waiting for {what}")
 
 
 def wait_for_subscribers(executor, publisher, count: int = 1,

@@ -13,7 +13,7 @@ from std_msgs.msg import String
 from moto_brake_msgs.msg import SimulatorStatus, SlipControllerState, VehicleState
 
 from moto_brake_eval.records import by_sample, record_from_messages
-from moto_brake_sim.nodes import runner
+from harness import spin_until  # noqa: F401 (re-exported for the graph tests)
 from moto_brake_sim.nodes.intra import make_subscription
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 
@@ -67,12 +67,6 @@ class Collector:
     def record(self, dt: float, **meta):
         return record_from_messages(by_sample(self.truth), by_sample(self.front),
                                     by_sample(self.rear), dt, **meta)
-
-
-def spin_until(executor, predicate, timeout: float, what: str, nodes=()) -> None:
-    """The nodes' own spin loop (it serves the realtime simulator's wall deadlines)."""
-    if not runner.spin_until(executor, predicate, timeout, nodes=nodes):
-        raise TimeoutError(f"timed out after {timeout:.0f} s waiting for {what}")
 
 
 def run_composed(context, scenario: str, controller: str, mode: str = "lockstep",
