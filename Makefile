@@ -1,7 +1,8 @@
 # moto-brake: `make demo` runs the main job, `make test` the tests; both set up first.
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
-PYTHON ?= python3.11
+# the venv's interpreter: the fastest python3.11 on PATH (scripts/find-python) unless given
+PYTHON ?=
 VENV := .venv
 STAMP := $(VENV)/.requirements-installed
 COLCON_FLAGS := --symlink-install --event-handlers console_direct- status- summary+ \
@@ -14,13 +15,14 @@ PYTEST_ARGS ?=
 setup: check-tools $(STAMP) build
 
 check-tools:
-	@command -v $(PYTHON) >/dev/null || { echo "make setup: $(PYTHON) not found; install Python 3.11 (it is the ABI of the ROS 2 Jazzy wheels)"; exit 1; }
+	@command -v $(or $(PYTHON),python3.11) >/dev/null || { echo "make setup: $(or $(PYTHON),python3.11) not found; install Python 3.11 (it is the ABI of the ROS 2 Jazzy wheels)"; exit 1; }
 	@command -v cmake >/dev/null || { echo "make setup: cmake not found; install it (Debian/Ubuntu: apt-get install cmake); the message package is built with CMake"; exit 1; }
 	@command -v cc >/dev/null || command -v gcc >/dev/null || { echo "make setup: no C compiler (cc/gcc) found; install one (Debian/Ubuntu: apt-get install build-essential)"; exit 1; }
 	@command -v c++ >/dev/null || command -v g++ >/dev/null || { echo "make setup: no C++ compiler (c++/g++) found; install one (Debian/Ubuntu: apt-get install g++)"; exit 1; }
 
 $(STAMP): requirements.txt
-	@test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)
+	@test -x $(VENV)/bin/python || { py=$(or $(PYTHON),$$(scripts/find-python)); \
+		echo "make setup: venv from $$py"; "$$py" -m venv $(VENV); }
 	$(VENV)/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
 	@touch $@
 
