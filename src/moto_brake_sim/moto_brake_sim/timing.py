@@ -5,28 +5,38 @@ reports its current behaviour in constant memory.
 """
 from __future__ import annotations
 
-from collections import deque
+import numpy as np
 
 
 class Window:
-    """The last ``size`` samples of a quantity, with percentiles."""
+    """The last ``size`` samples of a quantity, with percentiles (nearest rank)."""
 
     def __init__(self, size: int = 5000):
-        self._values: deque[float] = deque(maxlen=size)
+        if size < 1:
+            raise ValueError(f"size must be >= 1, got {size!r}")
+        # a ring buffer: the status reads percentiles at 10 Hz while values come at 1 kHz,
+        # and a partial sort of the buffer is ~10x cheaper than sorting a copy per query
+        self._values = np.empty(size)
+        self._next = 0
         self.count = 0
 
     def add(self, value: float) -> None:
-        self._values.append(value)
+        self._values[self._next] = value
+        self._next = (self._next + 1) % len(self._values)
         self.count += 1
 
+    def percentiles(self, *qs: float) -> list[float]:
+        """The ``q``-th percentiles (0..100, nearest rank) of the window; NaN without data."""
+        n = min(self.count, len(self._values))
+        if n == 0:
+            return [float("nan")] * len(qs)
+        ranks = [min(n - 1, max(0, int(round(q / 100.0 * (n - 1))))) for q in qs]
+        part = np.partition(self._values[:n], sorted(set(ranks)))
+        return [float(part[r]) for r in ranks]
+
     def percentile(self, q: float) -> float:
-        """The ``q``-th percentile (0..100, nearest rank); NaN without data."""
-        if not self._values:
-            return float("nan")
-        ordered = sorted(self._values)
-        rank = min(len(ordered) - 1, max(0, int(round(q / 100.0 * (len(ordered) - 1)))))
-        return ordered[rank]
+        return self.percentiles(q)[0]
 
     def clear(self) -> None:
-        self._values.clear()
+        self._next = 0
         self.count = 0

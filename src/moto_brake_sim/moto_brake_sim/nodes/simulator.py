@@ -408,10 +408,8 @@ class SimulatorNode(Node):
             st.realtime_factor = self.sim.t / wall if wall > 0 else 0.0
         st.missed_front, st.missed_rear = self.misses
         st.missed_ticks = self.missed_ticks
-        st.tick_jitter_p50 = self.jitter.percentile(50)
-        st.tick_jitter_p99 = self.jitter.percentile(99)
-        st.latency_p50 = self.latency.percentile(50)
-        st.latency_p99 = self.latency.percentile(99)
+        st.tick_jitter_p50, st.tick_jitter_p99 = self.jitter.percentiles(50, 99)
+        st.latency_p50, st.latency_p99 = self.latency.percentiles(50, 99)
         st.message = self.message
         return st
 

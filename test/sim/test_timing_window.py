@@ -1,0 +1,39 @@
+"""The simulator's timing statistics: nearest-rank percentiles over the last N values."""
+import math
+import random
+
+from moto_brake_sim.timing import Window
+
+
+def nearest_rank(values, q):
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, max(0, int(round(q / 100.0 * (len(ordered) - 1)))))]
+
+
+def test_percentiles_match_sorting():
+    rng = random.Random(7)
+    w = Window(size=1000)
+    values = [rng.expovariate(1e3) for _ in range(700)]
+    for v in values:
+        w.add(v)
+    for q in (0, 1, 50, 99, 100):
+        assert w.percentile(q) == nearest_rank(values, q)
+    assert w.percentiles(50, 99) == [nearest_rank(values, 50), nearest_rank(values, 99)]
+
+
+def test_window_keeps_only_the_latest_values():
+    w = Window(size=100)
+    for v in range(1000):          # 0..999: the window holds 900..999
+        w.add(float(v))
+    assert w.count == 1000
+    assert w.percentile(0) == 900.0
+    assert w.percentile(100) == 999.0
+    assert w.percentile(50) == nearest_rank(range(900, 1000), 50)
+
+
+def test_empty_and_cleared_window_is_nan():
+    w = Window(size=10)
+    assert all(math.isnan(x) for x in w.percentiles(50, 99))
+    w.add(1.0)
+    w.clear()
+    assert math.isnan(w.percentile(50)) and w.count == 0
