@@ -51,3 +51,36 @@ def test_sample_zero_after_a_run_starts_a_new_run():
     sync.vehicle(0, 30.0, True)
     ready = sync.wheel(0, 0, 90.0, True)
     assert ready.sample == 0 and ready.slip_setpoint == 0.05 and restarts == [1]
+
+
+def test_a_setpoint_span_covers_later_samples_and_a_newer_span_takes_over():
+    sync = SampleAssembler(sync_setpoint=True)
+    assert sync.setpoint(0, 0.05, last_sample=2) is None
+    for k in range(3):
+        sync.vehicle(k, 20.0, True)
+        assert sync.wheel(k, 0, 60.0, True).slip_setpoint == 0.05
+    # sample 3 is beyond the span: it waits for the next set-point, which completes it
+    sync.vehicle(3, 20.0, True)
+    assert sync.wheel(3, 0, 60.0, True) is None
+    ready = sync.setpoint(3, 0.10, last_sample=10)
+    assert ready.sample == 3 and ready.slip_setpoint == 0.10
+    assert sync.setpoint(1, 0.5, last_sample=2) is None   # a late span of answered samples
+    sync.vehicle(4, 20.0, True)
+    assert sync.wheel(4, 0, 60.0, True).slip_setpoint == 0.10
+
+
+def test_a_span_arriving_after_its_samples_answers_the_newest_in_order():
+    sync = SampleAssembler(sync_setpoint=True)
+    for k in (0, 1):
+        sync.vehicle(k, 20.0, True)
+        assert sync.wheel(k, 0, 60.0, True) is None
+    ready = sync.setpoint(0, 0.2, last_sample=5)
+    assert ready.sample == 1                                   # sample 0 is dropped
+    assert sync.wheel(0, 0, 60.0, True) is None
+
+
+def test_spans_are_bounded():
+    sync = SampleAssembler(sync_setpoint=True)
+    for k in range(10 * SampleAssembler.MAX_SPANS):
+        sync.setpoint(k + 1, 0.1)
+    assert len(sync._spans) <= SampleAssembler.MAX_SPANS

@@ -1,9 +1,13 @@
 """Assemble one controller input from messages that arrive on separate topics.
 
 A controller answers sensor sample ``k`` only when it holds the wheel speed *and* the
-vehicle speed of that same sample (and, with ``sync_setpoint``, the set-point the
-simulator published for it). DDS does not order messages across topics, so pairing by
-sample index, not by arrival, is what makes a lockstep run reproduce the offline loop.
+vehicle speed of that same sample (and, with ``sync_setpoint``, a set-point the simulator
+published for a span of samples that covers ``k``). DDS does not order messages across
+topics, so pairing by sample index, not by arrival, is what makes a lockstep run reproduce
+the offline loop. A set-point holds for the samples ``sample .. last_sample`` its message
+names: the simulator publishes one only where the scenario's profile changes, and a sender
+that names no span (``last_sample`` < ``sample``) covers its own sample only.
+
 Older incomplete samples are dropped once a newer one completes: a controller never
 answers a sample out of order. A message of sample 0 after later samples starts a new run
 (the simulator was reset): the assembler starts afresh and calls ``on_restart``.
@@ -24,9 +28,10 @@ class ControllerInput:
 
 
 class SampleAssembler:
-    """Pairs wheel speed, vehicle speed and set-point of one sample index."""
+    """Pairs wheel speed and vehicle speed of one sample index with its set-point span."""
 
     MAX_PENDING = 64  # samples kept while waiting for their partners (~64 ms at 1 kHz)
+    MAX_SPANS = 64    # set-point spans kept (a per-sample sender fills one per sample)
 
     def __init__(self, sync_setpoint: bool, default_setpoint: float = 0.0,
                  on_restart=None):
@@ -35,20 +40,28 @@ class SampleAssembler:
         self.latest_setpoint = float(default_setpoint)
         self.last_answered = -1
         self._pending: dict[int, list] = {}
+        self._spans: list[tuple[int, int, float]] = []  # (first, last, slip), oldest first
+
+    def _restart_if_new_run(self, sample: int) -> bool:
+        """False for a late message of a sample already answered or skipped."""
+        if sample > self.last_answered:
+            return True
+        if sample != 0:
+            return False
+        self.reset()  # sample 0 again: a new run
+        if self.on_restart is not None:
+            self.on_restart()
+        return True
 
     def _slot(self, sample: int) -> list | None:
-        if sample <= self.last_answered:
-            if sample != 0:
-                return None  # late message of a sample already answered or skipped
-            self.reset()  # sample 0 again: a new run
-            if self.on_restart is not None:
-                self.on_restart()
+        if not self._restart_if_new_run(sample):
+            return None
         slot = self._pending.get(sample)
         if slot is None:
             if len(self._pending) >= self.MAX_PENDING:
                 del self._pending[min(self._pending)]
-            # [stamp_ns, wheel_speed, wheel_valid, vehicle_speed, vehicle_valid, setpoint]
-            slot = self._pending[sample] = [0, None, True, None, True, None]
+            # [stamp_ns, wheel_speed, wheel_valid, vehicle_speed, vehicle_valid]
+            slot = self._pending[sample] = [0, None, True, None, True]
         return slot
 
     def wheel(self, sample: int, stamp_ns: int, speed: float, valid: bool):
@@ -65,23 +78,41 @@ class SampleAssembler:
             return self._complete(sample, slot)
         return None
 
-    def setpoint(self, sample: int, slip: float):
+    def setpoint(self, sample: int, slip: float, last_sample: int | None = None):
+        """A set-point for samples ``sample .. last_sample`` (just ``sample`` if not later)."""
         self.latest_setpoint = slip
         if not self.sync_setpoint:
             return None
-        slot = self._slot(sample)
-        if slot is not None:
-            slot[5] = slip
-            return self._complete(sample, slot)
+        last = sample if last_sample is None or last_sample < sample else last_sample
+        if sample == 0:
+            self._restart_if_new_run(0)
+        elif last <= self.last_answered:
+            return None  # covers only samples already answered
+        if len(self._spans) >= self.MAX_SPANS:
+            del self._spans[0]
+        self._spans.append((sample, last, slip))
+        # the newest waiting sample it completes (answers go in order: older ones drop)
+        for k in sorted((k for k in self._pending if sample <= k <= last), reverse=True):
+            ready = self._complete(k, self._pending[k])
+            if ready is not None:
+                return ready
+        return None
+
+    def _setpoint_for(self, sample: int) -> float | None:
+        for first, last, slip in reversed(self._spans):
+            if first <= sample <= last:
+                return slip
         return None
 
     def _complete(self, sample: int, slot: list):
         if slot[1] is None or slot[3] is None:
             return None
         if self.sync_setpoint:
-            if slot[5] is None:
+            setpoint = self._setpoint_for(sample)
+            if setpoint is None:
                 return None
-            setpoint = slot[5]
+            if self._spans[0][1] < sample:
+                self._spans = [s for s in self._spans if s[1] >= sample]
         else:
             setpoint = self.latest_setpoint
         for k in [k for k in self._pending if k <= sample]:
@@ -92,3 +123,4 @@ class SampleAssembler:
     def reset(self) -> None:
         self.last_answered = -1
         self._pending.clear()
+        self._spans.clear()

@@ -28,7 +28,7 @@ def check_bag(bag: Path | str, wheels=("front", "rear"), overrides: Mapping | No
         raise ReplayError(f"{bag}: replay needs topics {', '.join(missing)}, which the bag "
                           "does not hold (record the whole /moto namespace)")
     wheel_speeds, vehicle_speeds = {}, {}
-    setpoints = {w: {} for w in wheels}
+    spans = {w: [] for w in wheels}            # (first, last, slip) in arrival order
     commands = {w: {} for w in wheels}
     configs = {w: [] for w in wheels}          # (first sample after it, document)
     last_sample = -1
@@ -43,11 +43,19 @@ def check_bag(bag: Path | str, wheels=("front", "rear"), overrides: Mapping | No
         else:
             kind, wheel = name.rsplit("/", 1)
             if kind == "slip_setpoint":
-                setpoints[wheel][msg.sample] = msg.slip
+                # bags from before set-point spans carry one set-point per sample
+                last = getattr(msg, "last_sample", msg.sample)
+                spans[wheel].append((msg.sample, max(msg.sample, last), msg.slip))
             elif kind == "brake_torque":
                 commands[wheel][msg.sample] = msg
             else:
                 configs[wheel].append((last_sample + 1, msg.data))
+    # a set-point holds for the samples its message names; a later one takes over
+    setpoints = {w: {} for w in wheels}
+    for wheel in wheels:
+        for first, last, slip in spans[wheel]:
+            for k in range(first, min(last, last_sample) + 1):
+                setpoints[wheel][k] = slip
     results = {}
     for wheel in wheels:
         if not configs[wheel]:

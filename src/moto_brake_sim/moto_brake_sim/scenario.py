@@ -39,6 +39,14 @@ class Profile:
         i = bisect.bisect_right(self.times, t) - 1
         return self.values[i if i > 0 else 0]
 
+    def next_change(self, t: float) -> float | None:
+        """The first breakpoint after ``t`` where the value differs from ``self(t)``."""
+        value = self(t)
+        for i in range(bisect.bisect_right(self.times, t), len(self.times)):
+            if self.values[i] != value:
+                return self.times[i]
+        return None
+
     @classmethod
     def constant(cls, value: float) -> "Profile":
         return cls((0.0,), (float(value),))

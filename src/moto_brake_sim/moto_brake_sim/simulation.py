@@ -91,6 +91,22 @@ class Simulation:
         self._sample = s
         return s
 
+    def setpoint_last_sample(self, wheel: int) -> int:
+        """Last sample index from ``k`` on whose set-point equals sample ``k``'s (wheel 0:
+        front, 1: rear), at most the run's last sample: what a set-point message covers."""
+        profile = self.scenario.setpoint_r if wheel else self.scenario.setpoint_f
+        k, dt = self.k, self.dt
+        change = profile.next_change(k * dt)
+        if change is None:
+            return self._k_max
+        value = profile(k * dt)
+        # the first sample at or after the breakpoint, found with the very expression
+        # sample() evaluates (k * dt), so a float just below the breakpoint cannot slip by
+        j = max(k + 1, int(change / dt) - 1)
+        while profile(j * dt) == value:
+            j += 1
+        return min(j - 1, self._k_max)
+
     def advance(self, T_f: float, T_r: float) -> VehicleState:
         """Hold the torque commands for one control period; returns x_{k+1}."""
         if self.done:

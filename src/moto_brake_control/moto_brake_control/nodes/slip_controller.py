@@ -135,7 +135,8 @@ class SlipControllerNode(Node):
             lambda m: self._on_input(self.sync.vehicle(m.sample, m.speed, m.valid), m), qos)
         make_subscription(
             self, intra, SlipSetpoint, f"slip_setpoint/{self.wheel}",
-            lambda m: self._on_input(self.sync.setpoint(m.sample, m.slip), m), qos)
+            lambda m: self._on_input(self.sync.setpoint(m.sample, m.slip, m.last_sample), m),
+            qos)
         self._cmd = BrakeTorqueCommand(wheel=self.wheel_code)
         self._state = SlipControllerState(wheel=self.wheel_code,
                                           controller=self.controller_code)

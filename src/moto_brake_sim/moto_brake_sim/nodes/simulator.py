@@ -92,7 +92,11 @@ class SimulatorNode(Node):
         self.exit_on_finish = p("exit_on_finish", False, "exit (status 0, or 1 on failure) "
                                 "when the run ends")
         self.publish_clock = p("publish_clock", True, "publish /clock (sim time)")
+        self.clock_period = p("clock_period", 0.01, "sim-time seconds between /clock "
+                              "messages (0: every sample); keep it below the controllers' "
+                              "stale_timeout")
         for name, value in (("answer_timeout", self.answer_timeout),
+                            ("clock_period", self.clock_period),
                             ("max_misses", self.max_misses),
                             ("extra_subscribers", self.extra_subscribers)):
             if value < 0:
@@ -105,6 +109,9 @@ class SimulatorNode(Node):
         self.roads = load_roads(roads_file or None)
         self.scenario = load_scenario(self.scenario_name, roads=self.roads)
         self.dt = self.scenario.dt
+        # /clock every n-th sample: a message to every use_sim_time node per sample was
+        # the dearest publish of the lockstep loop across processes
+        self._clock_every = max(1, int(round(self.clock_period / self.dt)))
 
         qos = control_qos()
         pub = lambda msg_type, topic: make_publisher(self, intra, msg_type, topic, qos)  # noqa: E731
@@ -126,6 +133,7 @@ class SimulatorNode(Node):
         self.exit_request = None  # set by the runner
         self._msgs = (WheelSpeeds(), VehicleSpeed(), VehicleState(),
                       [SlipSetpoint(wheel=i) for i in range(2)], ClockMsg())
+        self._setpoint_readers = [0, 0]
         self._reset_run()
         self.create_timer(0.1, self._publish_status, clock=self._steady)
         # start-up, answer time-outs and open-loop runs are driven from here
@@ -161,6 +169,8 @@ class SimulatorNode(Node):
         self._sent_at: dict[int, float] = {}
         self._started_wall = None
         self._published_at = 0.0
+        # last sample each wheel's published set-point covers (-1: publish one now)
+        self._setpoint_last = [-1, -1]
 
     def _on_start(self, request, response):
         if self.state != SimulatorStatus.STATE_WAITING:
@@ -212,14 +222,20 @@ class SimulatorNode(Node):
         ws, vs, truth, setpoints, clock = self._msgs
         # Topics nobody listens to are not serialised: ground truth and /clock cost as much
         # as the physics step when nobody records them.
-        if self.publish_clock and self.clock_pub.get_subscription_count():
+        if self.publish_clock and k % self._clock_every == 0 and \
+                self.clock_pub.get_subscription_count():
             clock.clock = stamp
             self.clock_pub.publish(clock)
         if self.publish_setpoints:
+            # a set-point only where it changes, naming the samples it holds for: two
+            # messages per sample fewer, and the controllers still pair by sample index
             for i, value in enumerate((sample.setpoint_f, sample.setpoint_r)):
+                if k <= self._setpoint_last[i]:
+                    continue
                 msg = setpoints[i]
                 msg.header.stamp = stamp
                 msg.sample = k
+                msg.last_sample = self._setpoint_last[i] = self.sim.setpoint_last_sample(i)
                 msg.slip = value
                 self.setpoint_pubs[i].publish(msg)
         if self.truth_pub.get_subscription_count():
@@ -314,6 +330,14 @@ class SimulatorNode(Node):
             self._publish_sample()
 
     def _check_progress(self) -> None:
+        if self.publish_setpoints:
+            # a controller that joined (or came back) has not seen the span in force: it
+            # goes out again with the next sample
+            for i, pub in enumerate(self.setpoint_pubs):
+                readers = pub.get_subscription_count()
+                if readers > self._setpoint_readers[i]:
+                    self._setpoint_last[i] = -1
+                self._setpoint_readers[i] = readers
         if self.state == SimulatorStatus.STATE_WAITING:
             if self.start_requested and self.graph_ready():
                 self.start()
