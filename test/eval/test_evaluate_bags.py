@@ -52,6 +52,29 @@ def test_replay_check_passes_and_catches_a_gain_change(recorded):
     assert "DIVERGED" in changed.stdout and "sample" in changed.stdout
 
 
+def test_a_run_carries_setpoints_where_they_change_and_clock_at_its_period(recorded):
+    from moto_brake_eval.bag.reader import read_messages
+    from moto_brake_sim.scenario import load_scenario
+
+    scenario = load_scenario("paper_steps")
+    got = {"/clock": [], "/moto/slip_setpoint/front": [], "/moto/wheel_speeds": []}
+    for item in read_messages(recorded, topics=sorted(got)):
+        got[item.topic].append(item.message)
+    samples = len(got["/moto/wheel_speeds"])
+    # /clock every 10 ms of sim time (clock_period), i.e. every 10th sample
+    assert [m.clock.nanosec for m in got["/clock"][:3]] == [0, 10_000_000, 20_000_000]
+    assert len(got["/clock"]) == pytest.approx(samples / 10, abs=1)
+    # one set-point per step of the staircase, spans back to back, each the profile's value
+    spans = got["/moto/slip_setpoint/front"]
+    assert 4 <= len(spans) <= 6
+    assert spans[0].sample == 0
+    for a, b in zip(spans, spans[1:]):
+        assert b.sample == a.last_sample + 1 and b.slip != a.slip
+    for m in spans:
+        assert m.slip == scenario.setpoint_f(m.sample * scenario.dt)
+        assert m.slip == scenario.setpoint_f(min(m.last_sample, samples - 1) * scenario.dt)
+
+
 def test_evaluate_refuses_a_bag_that_is_not_a_run(tmp_path):
     out = cli("evaluate", tmp_path / "nothing-here")
     assert out.returncode == 2 and "Traceback" not in out.stderr
