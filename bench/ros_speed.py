@@ -28,6 +28,8 @@ from rclpy.node import Node  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 
+from std_srvs.srv import Trigger  # noqa: E402
+
 from moto_brake_msgs.msg import SimulatorStatus  # noqa: E402
 from moto_brake_eval.launch import ros_arguments  # noqa: E402
 from moto_brake_eval.nodes.graph import compose  # noqa: E402
@@ -93,20 +95,28 @@ def across_processes(scenario: str, controller: str, mode: str = "lockstep") -> 
                          ros_arguments("/moto", f"slip_controller_{wheel}", {
                              "wheel": wheel, "config": controller,
                              "use_sim_time": mode == "lockstep"}))
+    # the run starts on our ~/start call, once we hear the status: a fast run must not be
+    # over before the bench has seen it begin
     group.start_node("simulator", "moto_brake_sim", "simulator",
-                           ros_arguments("/moto", "simulator", {"scenario": scenario,
-                                                                "mode": mode}))
+                     ros_arguments("/moto", "simulator", {"scenario": scenario, "mode": mode,
+                                                          "autostart": False}))
     context = _context()
     node = Node("ros_speed_bench", context=context)
     statuses = []
     node.create_subscription(SimulatorStatus, "/moto/status", statuses.append, status_qos())
     executor = EventsExecutor(context=context)
     executor.add_node(node)
+    start = node.create_client(Trigger, "/moto/simulator/start")
     cpu = {}
     try:
-        _spin_until(executor, lambda: statuses and statuses[-1].state == 1, 60)
+        _spin_until(executor, lambda: statuses and start.service_is_ready(), 60)
+        # timed from the start call (a little conservative: includes the service round trip)
         wall0 = time.monotonic()
         cpu0 = {p.name: _cpu_seconds(p.popen.pid) for p in group.processes}
+        future = start.call_async(Trigger.Request())
+        _spin_until(executor, future.done, 30)
+        if not future.result().success:
+            raise RuntimeError(f"simulator refused to start: {future.result().message}")
         _spin_until(executor, lambda: statuses[-1].state in DONE, 600)
         wall = time.monotonic() - wall0
         cpu = {p.name: (_cpu_seconds(p.popen.pid) - cpu0[p.name]) / wall * 100.0
