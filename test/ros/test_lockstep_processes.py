@@ -49,6 +49,11 @@ def request_start(executor, node):
     assert future.result().success, future.result().message
 
 
+# The probe sees the controllers' state publishers before their writers have matched its
+# readers (discovery is two-sided and not observable from the reader), so the first
+# controller states of a fast start can miss the probe: the run itself is complete (no
+# misses asserted first); one rerun, as for the crash test.
+@pytest.mark.flaky(reruns=1)
 @pytest.mark.parametrize("controller", ["sosm", "fs_sosm"])
 def test_separate_processes_reproduce_offline(rclpy_context, processes, controller):
     with probed_run(rclpy_context, processes, controller) as (executor, _node, collector):
@@ -60,7 +65,8 @@ def test_separate_processes_reproduce_offline(rclpy_context, processes, controll
     offline = run_offline("paper_steps", controller)
     ros = collector.record(offline.dt, scenario="paper_steps", controller=controller,
                            cutout_speed=offline.cutout_speed)
-    assert len(ros) == len(offline)
+    assert len(ros) == len(offline), \
+        f"probe missed samples {sorted(set(range(len(offline))) - set(ros.k.tolist()))[:20]}"
     for column in ("torque_cmd_f", "torque_cmd_r", "s_f", "s_r", "x", "v"):
         np.testing.assert_array_equal(getattr(ros, column), getattr(offline, column),
                                       err_msg=column)

@@ -195,6 +195,10 @@ class SimulatorNode(Node):
         self._started_wall = time.monotonic()
         self.get_logger().info("run started")
         self._publish_sample()
+        # the wall-clock origin is sample 0 on the wire: the first publish to a new reader
+        # sets up its transport (measured here: up to 4 ms, i.e. four realtime ticks missed
+        # before the run had begun)
+        self._started_wall = time.monotonic()
 
     def graph_ready(self) -> bool:
         """Every expected controller is matched, and ``extra_subscribers`` observers of the
