@@ -1,7 +1,7 @@
 """Controller step cost and offline closed-loop real-time factor; JSON on stdout.
 
     PYTHONPATH=src/moto_brake_sim:src/moto_brake_control:src/moto_brake_eval \
-        python bench/control_speed.py [--scenario paper_steps] [--repeat 3]
+        python bench/control_speed.py [--scenario paper_steps] [--repeat 3] [--json FILE]
 
 Target: closed loop (10 kHz physics, two 1 kHz controllers) >= 20x real time.
 """
@@ -58,6 +58,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default="paper_steps")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--json", type=Path, help="also write the JSON here")
     args = ap.parse_args(argv)
     out = {"scenario": args.scenario, "python": sys.version.split()[0], "controllers": {}}
     for name in ("sosm", "gs_sosm", "fs_sosm"):
@@ -71,8 +72,10 @@ def main(argv=None) -> int:
     rtf = min(c["closed_loop_rtf"] for c in out["controllers"].values())
     out["target_rtf"] = 20.0
     out["meets_target"] = rtf >= 20.0
-    json.dump(out, sys.stdout, indent=2)
-    sys.stdout.write("\n")
+    text = json.dumps(out, indent=2)
+    print(text)
+    if args.json:
+        args.json.write_text(text + "\n")
     return 0
 
 
