@@ -36,7 +36,7 @@ demo: setup
 	@$(ENV) python -m moto_brake_eval.cli demo
 
 bench: setup
-	@$(ENV) for b in bench/*.py; do echo "== $$b"; python $$b; done
+	@$(ENV) for b in bench/*_speed.py; do echo "== $$b"; python $$b; done
 
 # Re-resolve requirements.in into the pinned requirements.txt (needs the package registry).
 lock: $(STAMP)

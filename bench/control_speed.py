@@ -8,11 +8,12 @@ Target: closed loop (10 kHz physics, two 1 kHz controllers) >= 20x real time.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
 from pathlib import Path
+
+from emit import emit  # noqa: E402  (bench/ is sys.path[0])
 
 ROOT = Path(__file__).resolve().parents[1]
 for pkg in ("moto_brake_sim", "moto_brake_control", "moto_brake_eval"):
@@ -72,10 +73,7 @@ def main(argv=None) -> int:
     rtf = min(c["closed_loop_rtf"] for c in out["controllers"].values())
     out["target_rtf"] = 20.0
     out["meets_target"] = rtf >= 20.0
-    text = json.dumps(out, indent=2)
-    print(text)
-    if args.json:
-        args.json.write_text(text + "\n")
+    emit(out, args.json)
     return 0
 
 

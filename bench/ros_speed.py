@@ -10,11 +10,12 @@ p99 <= 1 ms.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import time
 from pathlib import Path
+
+from emit import emit  # noqa: E402  (bench/ is sys.path[0])
 
 from moto_brake_sim import ros_env
 
@@ -168,10 +169,7 @@ def main() -> int:
         "targets": {"lockstep_one_process_rtf": 8.0, "lockstep_three_processes_rtf": 2.0,
                     "realtime_missed_ticks_percent_max": 0.5, "realtime_latency_p99_ms_max": 1.0},
     }
-    text = json.dumps(report, indent=2)
-    print(text)
-    if args.json:
-        args.json.write_text(text + "\n")
+    emit(report, args.json)
     return 0
 
 

@@ -12,12 +12,13 @@ load on the machine). JSON on stdout, and to ``--json FILE`` if asked.
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import statistics
 import sys
 import time
 from pathlib import Path
+
+from emit import emit  # noqa: E402  (bench/ is sys.path[0])
 
 try:
     import moto_brake_sim  # noqa: F401
@@ -103,10 +104,7 @@ def main(argv=None) -> int:
     default = results["model"][0]
     results["default_realtime_factor_best"] = default["realtime_factor_best"]
     results["meets_target"] = default["realtime_factor_best"] >= 30.0
-    text = json.dumps(results, indent=2)
-    print(text)
-    if args.json:
-        args.json.write_text(text + "\n")
+    emit(results, args.json)
     return 0
 
 
