@@ -22,7 +22,11 @@ inequality).
 Watchdog: when no complete sample arrived for ``stale_timeout`` seconds of the node's
 clock (sim time under ``use_sim_time``), the controller enters its fail-safe (hold, then
 ramp down: ``invalid_hold_time``, ``release_rate``) and flags FAULT_STALE; NaN/inf or
-invalid samples do the same through the law itself. Good samples clear it.
+invalid samples do the same through the law itself. Good samples clear it. The watchdog
+looks every ``min(10 ms, stale_timeout / 2)`` of steady time and dates a sample by the
+look that first sees it (reading the clock per sample cost ~20 us of the ~200 us a sample
+takes across processes), so it trips between ``stale_timeout`` and ``stale_timeout`` plus
+one look after the last sample.
 """
 from __future__ import annotations
 
@@ -49,6 +53,7 @@ from moto_brake_control.replay import config_document
 from moto_brake_sim.nodes.intra import IntraProcess, make_publisher, make_subscription
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 from moto_brake_sim.nodes.runner import run_nodes
+from moto_brake_sim.nodes.wire import FlatCodec
 
 WHEELS = ("front", "rear")
 
@@ -123,24 +128,31 @@ class SlipControllerNode(Node):
         # `moto-brake replay-check` needs to rebuild this controller.
         self.config_pub = self.create_publisher(String, f"controller_config/{self.wheel}",
                                                 status_qos())
-        attr = self.wheel  # WheelSpeeds.front / .rear
-        valid_attr = f"{self.wheel}_valid"
+        # taken raw and decoded to tuples (moto_brake_sim.nodes.wire): rclpy's own
+        # conversion to message objects was a tenth of a sample's cost across processes
+        ws, vs, sp = FlatCodec(WheelSpeeds), FlatCodec(VehicleSpeed), FlatCodec(SlipSetpoint)
+        k, speed, valid = ws.index("sample"), ws.index(self.wheel), ws.index(f"{self.wheel}_valid")
         make_subscription(
             self, intra, WheelSpeeds, "wheel_speeds",
             lambda m: self._on_input(self.sync.wheel(
-                m.sample, m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec,
-                getattr(m, attr), getattr(m, valid_attr)), m), qos)
+                m[k], m[0] * 1_000_000_000 + m[1], m[speed], m[valid])), qos, codec=ws)
+        v_k, v_speed, v_valid = (vs.index(f) for f in ("sample", "speed", "valid"))
         make_subscription(
             self, intra, VehicleSpeed, "vehicle_speed",
-            lambda m: self._on_input(self.sync.vehicle(m.sample, m.speed, m.valid), m), qos)
+            lambda m: self._on_input(self.sync.vehicle(m[v_k], m[v_speed], m[v_valid])),
+            qos, codec=vs)
+        s_k, s_slip, s_last = (sp.index(f) for f in ("sample", "slip", "last_sample"))
         make_subscription(
             self, intra, SlipSetpoint, f"slip_setpoint/{self.wheel}",
-            lambda m: self._on_input(self.sync.setpoint(m.sample, m.slip, m.last_sample), m),
-            qos)
+            lambda m: self._on_input(self.sync.setpoint(m[s_k], m[s_slip], m[s_last])),
+            qos, codec=sp)
+        self._stamp = Time()
         self._cmd = BrakeTorqueCommand(wheel=self.wheel_code)
         self._state = SlipControllerState(wheel=self.wheel_code,
                                           controller=self.controller_code)
         self._last_input = None
+        self._samples = 0  # complete samples answered; the watchdog dates them
+        self._samples_seen = 0
         self._last_good_time = None
         self._watchdog_time = None
         # The watchdog looks at the node clock but is woken by a steady timer, so it
@@ -201,14 +213,14 @@ class SlipControllerNode(Node):
                                                             self.radius)))
 
     # ---------------------------------------------------------------- samples
-    def _on_input(self, ready, msg) -> None:
+    def _on_input(self, ready) -> None:
         if ready is None:
             return
         self._last_input = ready
-        self._last_good_time = self.get_clock().now().nanoseconds
+        self._samples += 1
         out = self.core.step(ready.wheel_speed, ready.vehicle_speed, ready.slip_setpoint,
                              ready.valid)
-        self._publish(ready.sample, msg.header.stamp, out, 0)
+        self._publish(ready.sample, ready.stamp_ns, out, 0)
 
     def _new_run(self) -> None:
         # The simulator restarted at sample 0: a new run, the controller starts afresh.
@@ -221,6 +233,9 @@ class SlipControllerNode(Node):
         if last is None:
             return
         now = self.get_clock().now().nanoseconds
+        if self._samples != self._samples_seen or self._last_good_time is None:
+            self._samples_seen = self._samples
+            self._last_good_time = now
         age = (now - self._last_good_time) * 1e-9
         if age <= self.stale_timeout:
             self._watchdog_time = None
@@ -235,12 +250,11 @@ class SlipControllerNode(Node):
         for _ in range(periods):
             out = self.core.step(last.wheel_speed, last.vehicle_speed, last.slip_setpoint,
                                  False)
-        from builtin_interfaces.msg import Time
+        self._publish(last.sample, now, out, FAULT_STALE)
 
-        stamp = Time(sec=now // 1_000_000_000, nanosec=now % 1_000_000_000)
-        self._publish(last.sample, stamp, out, FAULT_STALE)
-
-    def _publish(self, sample: int, stamp, out, extra_flags: int) -> None:
+    def _publish(self, sample: int, stamp_ns: int, out, extra_flags: int) -> None:
+        stamp = self._stamp
+        stamp.sec, stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
         cmd = self._cmd
         cmd.header.stamp = stamp
         cmd.sample = sample

@@ -1,4 +1,9 @@
-"""Intra-process delivery between nodes composed in one process (rclcpp has it, rclpy not).
+"""Publishers and subscriptions of our nodes; intra-process delivery between nodes composed
+in one process (rclcpp has it, rclpy not).
+
+Every publisher keeps its matched-reader count from its matched events
+(:class:`CountedPublisher`): the nodes skip topics nobody listens to, and asking the
+middleware for the count costs a lock and a call per publish.
 
 Nodes built with an :class:`IntraProcess` hand messages to each other's callbacks directly
 instead of through DDS (serialise, take, deserialise: ~15 us a message here, more than a
@@ -28,7 +33,7 @@ class IntraProcess:
     def publisher(self, node, msg_type, topic: str, qos) -> "LocalPublisher":
         name = node.resolve_topic_name(topic)
         self._publishers[name] += 1
-        return LocalPublisher(self, name, node.create_publisher(msg_type, topic, qos))
+        return LocalPublisher(self, name, CountedPublisher(node, msg_type, topic, qos))
 
     def subscription(self, node, msg_type, topic: str, callback: Callable, qos
                      ) -> "LocalSubscription":
@@ -48,6 +53,32 @@ class IntraProcess:
             callback(msg)
             n += 1
         return n
+
+
+class CountedPublisher:
+    """An rclpy publisher whose ``get_subscription_count()`` is kept by its matched events.
+
+    rclpy's own asks the middleware at every call (a lock and a look-up: ~1 us idle, several
+    times that on the loaded 1 kHz loop, and the loops ask per sample); the count changes
+    only when discovery matches or unmatches a reader, which the matched event reports (the
+    executor runs it; events of readers matched before the node was added are queued).
+    """
+
+    def __init__(self, node, msg_type, topic: str, qos):
+        from rclpy.event_handler import PublisherEventCallbacks
+
+        self.readers = 0
+        self.publisher = node.create_publisher(
+            msg_type, topic, qos, event_callbacks=PublisherEventCallbacks(
+                matched=self._on_matched))
+        self.publish = self.publisher.publish
+        self.topic_name = self.publisher.topic_name
+
+    def _on_matched(self, status) -> None:
+        self.readers = status.current_count
+
+    def get_subscription_count(self) -> int:
+        return self.readers
 
 
 class LocalPublisher:
@@ -82,11 +113,21 @@ class LocalSubscription:
 
 def make_publisher(node, intra: IntraProcess | None, msg_type, topic: str, qos):
     if intra is None:
-        return node.create_publisher(msg_type, topic, qos)
+        return CountedPublisher(node, msg_type, topic, qos)
     return intra.publisher(node, msg_type, topic, qos)
 
 
-def make_subscription(node, intra: IntraProcess | None, msg_type, topic: str, callback, qos):
+def make_subscription(node, intra: IntraProcess | None, msg_type, topic: str, callback, qos,
+                      codec=None):
+    """``callback(msg)``; with a :class:`..wire.FlatCodec`, ``callback(values)`` with the flat
+    tuple of the message's fields, taken raw from DDS (or read off a local message)."""
+    if codec is not None:
+        if intra is None:
+            decode = codec.decode
+            return node.create_subscription(msg_type, topic, lambda data: callback(decode(data)),
+                                            qos, raw=True)
+        values = codec.values
+        return intra.subscription(node, msg_type, topic, lambda msg: callback(values(msg)), qos)
     if intra is None:
         return node.create_subscription(msg_type, topic, callback, qos)
     return intra.subscription(node, msg_type, topic, callback, qos)

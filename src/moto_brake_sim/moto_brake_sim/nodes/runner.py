@@ -77,7 +77,10 @@ def spin_until(executor, predicate: Callable[[], bool], timeout: float | None = 
         wait = wake - now
         if due is not None and wait <= 0.0:
             due.on_wall_deadline()
-        elif due is not None or future is None:
+        elif deadline_nodes or future is None:
+            # one callback at a time: the callback that starts a realtime run (a service,
+            # a timer) creates the first deadline, and a slice spun to its end would sleep
+            # through it (measured: the first tick ~100 ms late)
             executor.spin_once(timeout_sec=max(0.0, min(wait, slice_s)))
         else:
             # EventsExecutor: spin_until_future_complete without timeout_sec never returns.

@@ -37,9 +37,11 @@ from std_srvs.srv import Trigger
 
 from moto_brake_msgs.msg import (BrakeTorqueCommand, SimulatorStatus, SlipSetpoint,
                                  VehicleSpeed, VehicleState, WheelSpeeds)
-from moto_brake_sim.nodes.intra import IntraProcess, make_publisher, make_subscription
+from moto_brake_sim.nodes.intra import (CountedPublisher, IntraProcess, make_publisher,
+                                        make_subscription)
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 from moto_brake_sim.nodes.runner import run_nodes
+from moto_brake_sim.nodes.wire import FlatCodec
 from moto_brake_sim.timing import Window
 
 WHEELS = ("front", "rear")
@@ -119,11 +121,14 @@ class SimulatorNode(Node):
         self.speed_pub = pub(VehicleSpeed, "vehicle_speed")
         self.truth_pub = pub(VehicleState, "vehicle_state")
         self.setpoint_pubs = [pub(SlipSetpoint, f"slip_setpoint/{w}") for w in WHEELS]
-        self.clock_pub = self.create_publisher(ClockMsg, "/clock", qos)
+        self.clock_pub = CountedPublisher(self, ClockMsg, "/clock", qos)
         self.status_pub = self.create_publisher(SimulatorStatus, "status", status_qos())
+        # taken raw, decoded to (..., sample, wheel, torque, mode) tuples (nodes.wire)
+        command = FlatCodec(BrakeTorqueCommand)
+        self._command_fields = (command.index("sample"), command.index("torque"))
         self.command_subs = [
             make_subscription(self, intra, BrakeTorqueCommand, f"brake_torque/{w}",
-                              lambda m, i=i: self._on_command(i, m), qos)
+                              lambda m, i=i: self._on_command(i, m), qos, codec=command)
             for i, w in enumerate(WHEELS)]
         self.create_service(Trigger, "~/start", self._on_start)
         self.create_service(Trigger, "~/reset", self._on_reset)
@@ -313,20 +318,23 @@ class SimulatorNode(Node):
             return False
         return True
 
-    def _on_command(self, wheel: int, msg: BrakeTorqueCommand) -> None:
+    def _on_command(self, wheel: int, command: tuple) -> None:
+        """``command``: a BrakeTorqueCommand as the flat tuple of :mod:`.wire`."""
         if self.state != SimulatorStatus.STATE_RUNNING or not self._expected[wheel]:
             return
         k = self.sim.k
+        i_sample, i_torque = self._command_fields
+        sample, torque = command[i_sample], command[i_torque]
         if self.mode == "realtime":
-            self.commands[wheel] = msg.torque
-            self.last_command_sample[wheel] = max(self.last_command_sample[wheel], msg.sample)
-            sent = self._sent_at.get(msg.sample)
+            self.commands[wheel] = torque
+            self.last_command_sample[wheel] = max(self.last_command_sample[wheel], sample)
+            sent = self._sent_at.get(sample)
             if sent is not None:
                 self.latency.add(time.monotonic() - sent)
             return
-        if msg.sample != k or self.answered[wheel]:
+        if sample != k or self.answered[wheel]:
             return  # an answer to an earlier sample that timed out: already handled
-        self.commands[wheel] = msg.torque
+        self.commands[wheel] = torque
         self.answered[wheel] = True
         self.misses_in_row[wheel] = 0
         self.latency.add(time.monotonic() - self._published_at)

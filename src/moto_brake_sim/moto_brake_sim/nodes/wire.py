@@ -1,0 +1,73 @@
+"""CDR decoding of the control messages for raw subscriptions on the 1 kHz loop.
+
+rclpy turns every message it takes into Python objects (the message, its Header, its Time:
+~10 us a message idle here, several times that in the loaded three-process loop). The
+control messages are a ``std_msgs/Header`` followed by fixed-size fields, so their CDR form
+(XCDR1 little endian, what Fast DDS sends for ROS 2 types; OMG DDS-XTypes 1.3, 7.4.3:
+each primitive aligned to its size, offsets counted after the 4-byte encapsulation header)
+is one ``struct`` layout per alignment after ``frame_id``. A subscription taken raw gets
+the bytes; :meth:`FlatCodec.decode` makes them a flat tuple of field values in declaration
+order, header first: ``(stamp_sec, stamp_nanosec, frame_id, field1, field2, ...)``.
+Bytes in any other encapsulation go through rclpy's own deserializer, so the tuple is the
+same whoever sent them.
+"""
+from __future__ import annotations
+
+import struct
+
+CDR_LE = b"\x00\x01"
+_HEADER = struct.Struct("<iII")  # stamp.sec, stamp.nanosec, frame_id length (with its NUL)
+_PRIMITIVES = {"boolean": "?", "octet": "B", "uint8": "B", "int8": "b", "char": "B",
+               "int16": "h", "uint16": "H", "int32": "i", "uint32": "I",
+               "int64": "q", "uint64": "Q", "float": "f", "double": "d"}
+
+
+class FlatCodec:
+    """Decoder of one message type: a ``std_msgs/Header`` then fixed-size primitives."""
+
+    def __init__(self, msg_type):
+        fields = list(msg_type.get_fields_and_field_types().items())
+        if not fields or fields[0] != ("header", "std_msgs/Header"):
+            raise TypeError(f"{msg_type.__name__}: the first field must be "
+                            f"'std_msgs/Header header'")
+        codes = []
+        for name, type_name in fields[1:]:
+            if type_name not in _PRIMITIVES:
+                raise TypeError(f"{msg_type.__name__}.{name}: {type_name} is not a "
+                                f"fixed-size primitive")
+            codes.append(_PRIMITIVES[type_name])
+        self.msg_type = msg_type
+        self.fields = ("stamp_sec", "stamp_nanosec", "frame_id") + tuple(n for n, _ in fields[1:])
+        self._names = tuple(n for n, _ in fields[1:])
+        # one layout per start offset modulo 8 (the largest alignment of XCDR1)
+        self._tails = tuple(_tail_layout(codes, start) for start in range(8))
+
+    def index(self, field: str) -> int:
+        """Position of ``field`` in the decoded tuple."""
+        return self.fields.index(field)
+
+    def decode(self, data: bytes) -> tuple:
+        if data[:2] != CDR_LE:
+            from rclpy.serialization import deserialize_message
+
+            return self.values(deserialize_message(data, self.msg_type))
+        sec, nanosec, n = _HEADER.unpack_from(data, 4)
+        frame_id = data[16:15 + n].decode() if n > 1 else ""
+        offset = 12 + n  # in the payload, after the encapsulation header
+        return (sec, nanosec, frame_id) + self._tails[offset % 8].unpack_from(data, 4 + offset)
+
+    def values(self, msg) -> tuple:
+        """The same tuple from a message object (local delivery, other encapsulations)."""
+        stamp = msg.header.stamp
+        return (stamp.sec, stamp.nanosec, msg.header.frame_id) + \
+            tuple(getattr(msg, n) for n in self._names)
+
+
+def _tail_layout(codes: list[str], start: int) -> struct.Struct:
+    fmt, offset = "<", start
+    for code in codes:
+        size = struct.calcsize(code)
+        pad = -offset % size
+        fmt += "x" * pad + code
+        offset += pad + size
+    return struct.Struct(fmt)

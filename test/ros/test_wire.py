@@ -1,0 +1,98 @@
+"""The raw-subscription codec decodes what Fast DDS's serializer writes, field for field,
+and the counted publishers follow matching; both through the real rclpy machinery."""
+import struct
+
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+
+from harness import spin_until, wait_for_subscribers
+from msg_fixtures import message_types, populated
+from moto_brake_sim.nodes.intra import CountedPublisher, make_subscription
+from moto_brake_sim.nodes.qos import control_qos
+from moto_brake_sim.nodes.wire import FlatCodec
+
+FLAT = ("WheelSpeeds", "VehicleSpeed", "BrakeTorqueCommand", "SlipSetpoint",
+        "SlipControllerState")
+# every alignment after frame_id (its CDR length includes the NUL), and non-ASCII text
+FRAME_IDS = ["", "a", "ab", "abc", "abcd", "abcde", "abcdef", "abcdefg", "abcdefgh",
+             "base_link", "Rad-vorn \u00e4\u00f6"]
+
+
+def _message(name, seed, frame_id):
+    msg = populated(message_types()[name], seed)
+    msg.header.frame_id = frame_id
+    return msg
+
+
+@pytest.mark.parametrize("name", FLAT)
+def test_decode_equals_rclpy_for_every_frame_id_length(name):
+    codec = FlatCodec(message_types()[name])
+    for seed, frame_id in enumerate(FRAME_IDS):
+        msg = _message(name, seed, frame_id)
+        data = serialize_message(msg)
+        decoded = codec.decode(data)
+        assert decoded == codec.values(deserialize_message(data, type(msg)))
+        assert decoded == codec.values(msg)
+        assert decoded[:3] == (msg.header.stamp.sec, msg.header.stamp.nanosec, frame_id)
+        assert len(decoded) == len(codec.fields)
+
+
+def test_fields_name_the_tuple():
+    codec = FlatCodec(message_types()["WheelSpeeds"])
+    assert codec.fields == ("stamp_sec", "stamp_nanosec", "frame_id", "sample", "front",
+                            "rear", "front_valid", "rear_valid")
+    msg = _message("WheelSpeeds", 3, "x")
+    decoded = codec.decode(serialize_message(msg))
+    assert decoded[codec.index("rear")] == msg.rear
+    assert decoded[codec.index("sample")] == msg.sample
+
+
+def _big_endian(msg) -> bytes:
+    """The same message as CDR big endian, written here independently of the codec."""
+    codes = {"uint64": "Q", "double": "d", "boolean": "?", "uint8": "B", "uint32": "I"}
+    frame = msg.header.frame_id.encode() + b"\0"
+    out = b"\x00\x00\x00\x00" + struct.pack(">iII", msg.header.stamp.sec,
+                                            msg.header.stamp.nanosec, len(frame)) + frame
+    for name, kind in list(type(msg).get_fields_and_field_types().items())[1:]:
+        code = codes[kind]
+        out += b"\0" * (-(len(out) - 4) % struct.calcsize(code))
+        out += struct.pack(">" + code, getattr(msg, name))
+    return out
+
+
+@pytest.mark.parametrize("name", FLAT)
+def test_other_encapsulations_go_through_rclpy(name):
+    codec = FlatCodec(message_types()[name])
+    for frame_id in ("", "abc", "abcdefgh"):
+        msg = _message(name, 1, frame_id)
+        assert codec.decode(_big_endian(msg)) == codec.values(msg)
+
+
+@pytest.mark.parametrize("name, field", [("VehicleState", "road"),
+                                         ("SimulatorStatus", "scenario")])
+def test_messages_with_strings_are_refused_with_the_field(name, field):
+    with pytest.raises(TypeError, match=f"{name}.{field}: string is not a fixed-size"):
+        FlatCodec(message_types()[name])
+
+
+def test_raw_subscription_delivers_tuples_and_counts_follow_matching(rclpy_context, executor):
+    from rclpy.node import Node
+
+    from moto_brake_msgs.msg import BrakeTorqueCommand
+
+    node = Node("wire_test", context=rclpy_context)
+    executor.add_node(node)
+    pub = CountedPublisher(node, BrakeTorqueCommand, "/wire_test/command", control_qos())
+    assert pub.get_subscription_count() == 0
+    codec = FlatCodec(BrakeTorqueCommand)
+    got = []
+    sub = make_subscription(node, None, BrakeTorqueCommand, "/wire_test/command", got.append,
+                            control_qos(), codec=codec)
+    wait_for_subscribers(executor, pub)
+    sent = [_message("BrakeTorqueCommand", seed, "f" * seed) for seed in range(5)]
+    for msg in sent:
+        pub.publish(msg)
+    spin_until(executor, lambda: len(got) == len(sent), 10.0, "five commands")
+    assert got == [codec.values(m) for m in sent]
+    node.destroy_subscription(sub)
+    spin_until(executor, lambda: pub.get_subscription_count() == 0, 10.0, "the unmatch")
