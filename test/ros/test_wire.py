@@ -1,5 +1,6 @@
-"""The raw-subscription codec decodes what Fast DDS's serializer writes, field for field,
-and the counted publishers follow matching; both through the real rclpy machinery."""
+"""The raw-message codec decodes what Fast DDS's serializer writes and writes what its
+deserializer reads, field for field; local delivery hands tuples and messages alike; the
+counted publishers follow matching. All through the real rclpy machinery."""
 import struct
 
 import pytest
@@ -7,7 +8,8 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from harness import spin_until, wait_for_subscribers
 from msg_fixtures import message_types, populated
-from moto_brake_sim.nodes.intra import CountedPublisher, make_subscription
+from moto_brake_sim.nodes.intra import (CountedPublisher, IntraProcess, make_publisher,
+                                        make_subscription)
 from moto_brake_sim.nodes.qos import control_qos
 from moto_brake_sim.nodes.wire import FlatCodec
 
@@ -35,6 +37,18 @@ def test_decode_equals_rclpy_for_every_frame_id_length(name):
         assert decoded == codec.values(msg)
         assert decoded[:3] == (msg.header.stamp.sec, msg.header.stamp.nanosec, frame_id)
         assert len(decoded) == len(codec.fields)
+
+
+@pytest.mark.parametrize("name", FLAT)
+def test_encode_is_read_back_by_rclpy(name):
+    msg_type = message_types()[name]
+    codec = FlatCodec(msg_type)
+    for seed, frame_id in enumerate(FRAME_IDS):
+        values = codec.values(_message(name, seed, frame_id))
+        data = codec.encode(values)
+        assert codec.values(deserialize_message(data, msg_type)) == values
+        assert len(data) == len(serialize_message(codec.message(values)))
+        assert codec.decode(data) == values
 
 
 def test_fields_name_the_tuple():
@@ -96,3 +110,26 @@ def test_raw_subscription_delivers_tuples_and_counts_follow_matching(rclpy_conte
     assert got == [codec.values(m) for m in sent]
     node.destroy_subscription(sub)
     spin_until(executor, lambda: pub.get_subscription_count() == 0, 10.0, "the unmatch")
+
+
+def test_local_delivery_gives_each_subscriber_its_form(rclpy_context):
+    from rclpy.node import Node
+
+    from moto_brake_msgs.msg import WheelSpeeds
+
+    node = Node("wire_local_test", context=rclpy_context)
+    bus = IntraProcess()
+    codec = FlatCodec(WheelSpeeds)
+    tuples, messages = [], []
+    make_subscription(node, bus, WheelSpeeds, "/wire_test/ws", tuples.append, control_qos(),
+                      codec=codec)
+    make_subscription(node, bus, WheelSpeeds, "/wire_test/ws", messages.append, control_qos())
+    by_values = make_publisher(node, bus, WheelSpeeds, "/wire_test/ws", control_qos(), codec)
+    sent = _message("WheelSpeeds", 2, "")
+    by_values.publish_values(codec.values(sent))
+    by_message = make_publisher(node, bus, WheelSpeeds, "/wire_test/ws", control_qos())
+    by_message.publish(sent)
+    assert bus.drain() == 4
+    assert tuples == [codec.values(sent)] * 2
+    assert [codec.values(m) for m in messages] == [codec.values(sent)] * 2
+    node.destroy_node()

@@ -121,7 +121,8 @@ class SlipControllerNode(Node):
 
         qos = control_qos()
         self.cmd_pub = make_publisher(self, intra, BrakeTorqueCommand,
-                                      f"brake_torque/{self.wheel}", qos)
+                                      f"brake_torque/{self.wheel}", qos,
+                                      FlatCodec(BrakeTorqueCommand))
         self.state_pub = make_publisher(self, intra, SlipControllerState,
                                         f"controller_state/{self.wheel}", qos)
         # The effective configuration, latched: a bag of the run then holds what
@@ -147,7 +148,6 @@ class SlipControllerNode(Node):
             lambda m: self._on_input(self.sync.setpoint(m[s_k], m[s_slip], m[s_last])),
             qos, codec=sp)
         self._stamp = Time()
-        self._cmd = BrakeTorqueCommand(wheel=self.wheel_code)
         self._state = SlipControllerState(wheel=self.wheel_code,
                                           controller=self.controller_code)
         self._last_input = None
@@ -253,16 +253,14 @@ class SlipControllerNode(Node):
         self._publish(last.sample, now, out, FAULT_STALE)
 
     def _publish(self, sample: int, stamp_ns: int, out, extra_flags: int) -> None:
-        stamp = self._stamp
-        stamp.sec, stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
-        cmd = self._cmd
-        cmd.header.stamp = stamp
-        cmd.sample = sample
-        cmd.torque = out.torque
-        cmd.mode = out.mode
-        self.cmd_pub.publish(cmd)
+        sec, nanosec = divmod(stamp_ns, 1_000_000_000)
+        # BrakeTorqueCommand: header, sample, wheel, torque, mode
+        self.cmd_pub.publish_values((sec, nanosec, "", sample, self.wheel_code, out.torque,
+                                     out.mode))
         if not self.state_pub.get_subscription_count():
             return  # nobody watches the internals: skip serialising them
+        stamp = self._stamp
+        stamp.sec, stamp.nanosec = sec, nanosec
         st = self._state
         st.header.stamp = stamp
         st.sample = sample

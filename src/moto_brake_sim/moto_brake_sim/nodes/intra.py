@@ -3,7 +3,9 @@ in one process (rclcpp has it, rclpy not).
 
 Every publisher keeps its matched-reader count from its matched events
 (:class:`CountedPublisher`): the nodes skip topics nobody listens to, and asking the
-middleware for the count costs a lock and a call per publish.
+middleware for the count costs a lock and a call per publish. Publishers and subscriptions
+made with a :class:`..wire.FlatCodec` move the hot control messages as flat tuples: raw CDR
+on DDS, the tuple itself between local nodes.
 
 Nodes built with an :class:`IntraProcess` hand messages to each other's callbacks directly
 instead of through DDS (serialise, take, deserialise: ~15 us a message here, more than a
@@ -14,7 +16,8 @@ matched. Nodes built without one use plain rclpy publishers and subscriptions.
 Rules that keep it equivalent to DDS delivery:
 - delivery is queued and run by the spin loop (:func:`..runner.spin_until` drains it), never
   inside ``publish``: no recursion, and callbacks run in publication order;
-- a callback must not keep the message object (publishers reuse theirs): read its fields.
+- a callback must not keep the message object (publishers reuse theirs): read its fields
+  (a codec subscription gets an immutable tuple, read off at publication).
 """
 from __future__ import annotations
 
@@ -26,19 +29,20 @@ class IntraProcess:
     """The local bus of one process: resolved topic name -> local subscription callbacks."""
 
     def __init__(self) -> None:
-        self._callbacks: dict[str, list[Callable]] = defaultdict(list)
+        # resolved topic -> [(callback, codec or None: the callback takes tuples)]
+        self._callbacks: dict[str, list[tuple[Callable, object]]] = defaultdict(list)
         self._publishers: dict[str, int] = defaultdict(int)
         self._queue: deque = deque()
 
-    def publisher(self, node, msg_type, topic: str, qos) -> "LocalPublisher":
+    def publisher(self, node, msg_type, topic: str, qos, codec=None) -> "LocalPublisher":
         name = node.resolve_topic_name(topic)
         self._publishers[name] += 1
-        return LocalPublisher(self, name, CountedPublisher(node, msg_type, topic, qos))
+        return LocalPublisher(self, name, CountedPublisher(node, msg_type, topic, qos, codec))
 
-    def subscription(self, node, msg_type, topic: str, callback: Callable, qos
+    def subscription(self, node, msg_type, topic: str, callback: Callable, qos, codec=None
                      ) -> "LocalSubscription":
         name = node.resolve_topic_name(topic)
-        self._callbacks[name].append(callback)
+        self._callbacks[name].append((callback, codec))
         return LocalSubscription(self, name)
 
     def drain(self, limit: int = 256) -> int:
@@ -64,10 +68,11 @@ class CountedPublisher:
     executor runs it; events of readers matched before the node was added are queued).
     """
 
-    def __init__(self, node, msg_type, topic: str, qos):
+    def __init__(self, node, msg_type, topic: str, qos, codec=None):
         from rclpy.event_handler import PublisherEventCallbacks
 
         self.readers = 0
+        self.codec = codec
         self.publisher = node.create_publisher(
             msg_type, topic, qos, event_callbacks=PublisherEventCallbacks(
                 matched=self._on_matched))
@@ -76,6 +81,10 @@ class CountedPublisher:
 
     def _on_matched(self, status) -> None:
         self.readers = status.current_count
+
+    def publish_values(self, values: tuple) -> None:
+        """Publish the flat tuple of the codec's fields, serialized by the codec."""
+        self.publisher.publish(self.codec.encode(values))
 
     def get_subscription_count(self) -> int:
         return self.readers
@@ -92,12 +101,23 @@ class LocalPublisher:
 
     def publish(self, msg) -> None:
         if self._local:
-            self._bus._queue.extend((cb, msg) for cb in self._local)
-        if self._dds.get_subscription_count():
+            self._bus._queue.extend((cb, codec.values(msg) if codec else msg)
+                                    for cb, codec in self._local)
+        if self._dds.readers:
             self._dds.publish(msg)
 
+    def publish_values(self, values: tuple) -> None:
+        if self._local:
+            msg = None
+            for cb, codec in self._local:
+                if codec is None and msg is None:
+                    msg = self._dds.codec.message(values)
+                self._bus._queue.append((cb, values if codec else msg))
+        if self._dds.readers:
+            self._dds.publish_values(values)
+
     def get_subscription_count(self) -> int:
-        return len(self._local) + self._dds.get_subscription_count()
+        return len(self._local) + self._dds.readers
 
 
 class LocalSubscription:
@@ -111,10 +131,12 @@ class LocalSubscription:
         return self._bus._publishers[self.topic_name]
 
 
-def make_publisher(node, intra: IntraProcess | None, msg_type, topic: str, qos):
+def make_publisher(node, intra: IntraProcess | None, msg_type, topic: str, qos, codec=None):
+    """A publisher with ``publish(msg)``; with a :class:`..wire.FlatCodec` also
+    ``publish_values(values)`` (the flat tuple of the message's fields)."""
     if intra is None:
-        return CountedPublisher(node, msg_type, topic, qos)
-    return intra.publisher(node, msg_type, topic, qos)
+        return CountedPublisher(node, msg_type, topic, qos, codec)
+    return intra.publisher(node, msg_type, topic, qos, codec)
 
 
 def make_subscription(node, intra: IntraProcess | None, msg_type, topic: str, callback, qos,
@@ -126,8 +148,7 @@ def make_subscription(node, intra: IntraProcess | None, msg_type, topic: str, ca
             decode = codec.decode
             return node.create_subscription(msg_type, topic, lambda data: callback(decode(data)),
                                             qos, raw=True)
-        values = codec.values
-        return intra.subscription(node, msg_type, topic, lambda msg: callback(values(msg)), qos)
+        return intra.subscription(node, msg_type, topic, callback, qos, codec)
     if intra is None:
         return node.create_subscription(msg_type, topic, callback, qos)
     return intra.subscription(node, msg_type, topic, callback, qos)

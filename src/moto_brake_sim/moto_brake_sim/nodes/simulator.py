@@ -117,8 +117,11 @@ class SimulatorNode(Node):
 
         qos = control_qos()
         pub = lambda msg_type, topic: make_publisher(self, intra, msg_type, topic, qos)  # noqa: E731
-        self.wheel_pub = pub(WheelSpeeds, "wheel_speeds")
-        self.speed_pub = pub(VehicleSpeed, "vehicle_speed")
+        # the two messages of every sample go out as tuples, serialized by nodes.wire
+        self.wheel_pub = make_publisher(self, intra, WheelSpeeds, "wheel_speeds", qos,
+                                        FlatCodec(WheelSpeeds))
+        self.speed_pub = make_publisher(self, intra, VehicleSpeed, "vehicle_speed", qos,
+                                        FlatCodec(VehicleSpeed))
         self.truth_pub = pub(VehicleState, "vehicle_state")
         self.setpoint_pubs = [pub(SlipSetpoint, f"slip_setpoint/{w}") for w in WHEELS]
         self.clock_pub = CountedPublisher(self, ClockMsg, "/clock", qos)
@@ -136,7 +139,7 @@ class SimulatorNode(Node):
         self._expected = [w in self.controllers for w in WHEELS]
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.exit_request = None  # set by the runner
-        self._msgs = (WheelSpeeds(), VehicleSpeed(), VehicleState(),
+        self._msgs = (VehicleState(),
                       [SlipSetpoint(wheel=i) for i in range(2)], ClockMsg())
         self._setpoint_readers = [0, 0]
         self._reset_run()
@@ -228,7 +231,7 @@ class SimulatorNode(Node):
         sample = self.sim.sample()
         k = sample.k
         stamp = _stamp(sample.t)
-        ws, vs, truth, setpoints, clock = self._msgs
+        truth, setpoints, clock = self._msgs
         # Topics nobody listens to are not serialised: ground truth and /clock cost as much
         # as the physics step when nobody records them.
         if self.publish_clock and k % self._clock_every == 0 and \
@@ -250,17 +253,10 @@ class SimulatorNode(Node):
         if self.truth_pub.get_subscription_count():
             self._fill_truth(truth, stamp, k)
             self.truth_pub.publish(truth)
-        vs.header.stamp = stamp
-        vs.sample = k
-        vs.speed = sample.v
-        vs.valid = sample.valid_v
-        self.speed_pub.publish(vs)
-        ws.header.stamp = stamp
-        ws.sample = k
-        ws.front = sample.w_f
-        ws.rear = sample.w_r
-        ws.front_valid = sample.valid_f
-        ws.rear_valid = sample.valid_r
+        sec, nanosec = stamp.sec, stamp.nanosec
+        self.speed_pub.publish_values((sec, nanosec, "", k, sample.v, sample.valid_v))
+        wheel_speeds = (sec, nanosec, "", k, sample.w_f, sample.w_r, sample.valid_f,
+                        sample.valid_r)
         self.answered = [not e for e in self._expected]
         now = time.monotonic()
         self._published_at = now
@@ -268,7 +264,8 @@ class SimulatorNode(Node):
             # realtime commands answer older samples too: keep when each went out
             self._sent_at[k] = now
             self._sent_at.pop(k - 1000, None)
-        self.wheel_pub.publish(ws)  # last: the wheel speeds complete a controller's input
+        # last: the wheel speeds complete a controller's input
+        self.wheel_pub.publish_values(wheel_speeds)
 
     def _fill_truth(self, msg: VehicleState, stamp: Time, k: int) -> None:
         s = self.sim.state
@@ -417,7 +414,7 @@ class SimulatorNode(Node):
         self.state = state
         self.message = message
         # the state after the last command (stop distance and time are read from it)
-        truth = self._msgs[2]
+        truth = self._msgs[0]
         self._fill_truth(truth, _stamp(self.sim.t), self.sim.k)
         self.truth_pub.publish(truth)
         log = self.get_logger().error if state == SimulatorStatus.STATE_FAILED \

@@ -1,13 +1,16 @@
-"""CDR decoding of the control messages for raw subscriptions on the 1 kHz loop.
+"""CDR coding of the control messages for raw subscriptions and publications on the 1 kHz
+loop.
 
 rclpy turns every message it takes into Python objects (the message, its Header, its Time:
-~10 us a message idle here, several times that in the loaded three-process loop). The
+~10 us a message idle here, several times that in the loaded three-process loop), and
+every message published back (~3.5 us). The
 control messages are a ``std_msgs/Header`` followed by fixed-size fields, so their CDR form
 (XCDR1 little endian, what Fast DDS sends for ROS 2 types; OMG DDS-XTypes 1.3, 7.4.3:
 each primitive aligned to its size, offsets counted after the 4-byte encapsulation header)
 is one ``struct`` layout per alignment after ``frame_id``. A subscription taken raw gets
 the bytes; :meth:`FlatCodec.decode` makes them a flat tuple of field values in declaration
-order, header first: ``(stamp_sec, stamp_nanosec, frame_id, field1, field2, ...)``.
+order, header first: ``(stamp_sec, stamp_nanosec, frame_id, field1, field2, ...)``, and
+:meth:`FlatCodec.encode` makes such a tuple the bytes rclpy's serializer would write.
 Bytes in any other encapsulation go through rclpy's own deserializer, so the tuple is the
 same whoever sent them.
 """
@@ -16,6 +19,7 @@ from __future__ import annotations
 import struct
 
 CDR_LE = b"\x00\x01"
+_ENCAPSULATION = CDR_LE + b"\x00\x00"  # CDR little endian, no options
 _HEADER = struct.Struct("<iII")  # stamp.sec, stamp.nanosec, frame_id length (with its NUL)
 _PRIMITIVES = {"boolean": "?", "octet": "B", "uint8": "B", "int8": "b", "char": "B",
                "int16": "h", "uint16": "H", "int32": "i", "uint32": "I",
@@ -40,7 +44,10 @@ class FlatCodec:
         self.fields = ("stamp_sec", "stamp_nanosec", "frame_id") + tuple(n for n, _ in fields[1:])
         self._names = tuple(n for n, _ in fields[1:])
         # one layout per start offset modulo 8 (the largest alignment of XCDR1)
-        self._tails = tuple(_tail_layout(codes, start) for start in range(8))
+        formats = [_tail_format(codes, start) for start in range(8)]
+        self._tails = tuple(struct.Struct("<" + f) for f in formats)
+        # the whole message with an empty frame_id (what our nodes send) in one pack
+        self._empty = struct.Struct("<4siIIx" + formats[13 % 8])
 
     def index(self, field: str) -> int:
         """Position of ``field`` in the decoded tuple."""
@@ -56,6 +63,23 @@ class FlatCodec:
         offset = 12 + n  # in the payload, after the encapsulation header
         return (sec, nanosec, frame_id) + self._tails[offset % 8].unpack_from(data, 4 + offset)
 
+    def encode(self, values) -> bytes:
+        """The CDR bytes of a tuple laid out as :meth:`decode` returns it."""
+        frame_id = values[2]
+        if not frame_id:
+            return self._empty.pack(_ENCAPSULATION, values[0], values[1], 1, *values[3:])
+        frame = frame_id.encode() + b"\0"
+        return b"".join((_ENCAPSULATION, _HEADER.pack(values[0], values[1], len(frame)), frame,
+                         self._tails[(12 + len(frame)) % 8].pack(*values[3:])))
+
+    def message(self, values):
+        """A message object holding ``values`` (for a subscriber that wants one)."""
+        msg = self.msg_type()
+        msg.header.stamp.sec, msg.header.stamp.nanosec, msg.header.frame_id = values[:3]
+        for name, value in zip(self._names, values[3:]):
+            setattr(msg, name, value)
+        return msg
+
     def values(self, msg) -> tuple:
         """The same tuple from a message object (local delivery, other encapsulations)."""
         stamp = msg.header.stamp
@@ -63,11 +87,11 @@ class FlatCodec:
             tuple(getattr(msg, n) for n in self._names)
 
 
-def _tail_layout(codes: list[str], start: int) -> struct.Struct:
-    fmt, offset = "<", start
+def _tail_format(codes: list[str], start: int) -> str:
+    fmt, offset = "", start
     for code in codes:
         size = struct.calcsize(code)
         pad = -offset % size
         fmt += "x" * pad + code
         offset += pad + size
-    return struct.Struct(fmt)
+    return fmt
