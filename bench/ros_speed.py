@@ -6,11 +6,19 @@ realtime mode's tick jitter, command latency and missed ticks at 1 kHz. JSON on 
 Targets (issue 5, this 2-core machine): lockstep >= 8x real time in one process and
 >= 2x across processes; realtime at 1 kHz with <= 0.5 % missed ticks and command latency
 p99 <= 1 ms.
+
+The three-process runs go twice where the system allows SCHED_FIFO: with the normal
+scheduler and with ``realtime_priority`` (``--priority``, default 10) on every node
+(``*_fifo``); where it does not, the report says why instead. Each three-process case runs
+``--repeat`` times (default 3): its figures are the medians, each run is under ``runs``
+with the hypervisor's steal time during it (``steal_ms``: on this VM the slow runs are the
+ones whose vCPUs were preempted). ``meets_target`` compares the medians with the targets.
 """
 from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -67,17 +75,18 @@ def in_process(scenario: str, controller: str, mode: str) -> dict:
 
         gc.collect()
         gc.freeze()
-        cpu0, wall0 = time.process_time(), time.monotonic()
+        cpu0, wall0, steal0 = time.process_time(), time.monotonic(), _steal_seconds()
         sim.start()
         _spin_until(executor, lambda: sim.state in DONE, 600, nodes)
         cpu, wall = time.process_time() - cpu0, time.monotonic() - wall0
+        steal = _steal_seconds() - steal0
         status = sim.status()
     finally:
         executor.shutdown(timeout_sec=1.0)
         for n in nodes:
             n.destroy_node()
         context.try_shutdown()
-    return _figures(status, wall, {"bench": cpu / wall * 100.0})
+    return _figures(status, wall, {"bench": cpu / wall * 100.0}, steal)
 
 
 def _cpu_seconds(pid: int) -> float:
@@ -88,19 +97,34 @@ def _cpu_seconds(pid: int) -> float:
         return float("nan")
 
 
-def across_processes(scenario: str, controller: str, mode: str = "lockstep") -> dict:
+def fifo_refusal(priority: int) -> str | None:
+    """Why this process may not use SCHED_FIFO at ``priority`` (None: it may)."""
+    try:
+        before = os.sched_getscheduler(0), os.sched_getparam(0)
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        os.sched_setscheduler(0, *before)
+        return None
+    except (AttributeError, OSError) as exc:
+        return f"SCHED_FIFO {priority} refused here: {exc}"
+
+
+def across_processes(scenario: str, controller: str, mode: str = "lockstep",
+                     realtime_priority: int = 0) -> dict:
     """The three executables as processes; the bench only watches the status."""
     group = ProcessGroup()
     for wheel in ("front", "rear"):
         group.start_node(f"controller_{wheel}", "moto_brake_control", "slip_controller",
                          ros_arguments("/moto", f"slip_controller_{wheel}", {
                              "wheel": wheel, "config": controller,
-                             "use_sim_time": mode == "lockstep"}))
+                             "use_sim_time": mode == "lockstep",
+                             "realtime_priority": realtime_priority}))
     # the run starts on our ~/start call, once we hear the status: a fast run must not be
     # over before the bench has seen it begin
     group.start_node("simulator", "moto_brake_sim", "simulator",
                      ros_arguments("/moto", "simulator", {"scenario": scenario, "mode": mode,
-                                                          "autostart": False}))
+                                                          "autostart": False,
+                                                          "realtime_priority":
+                                                              realtime_priority}))
     context = _context()
     node = Node("ros_speed_bench", context=context)
     statuses = []
@@ -112,14 +136,14 @@ def across_processes(scenario: str, controller: str, mode: str = "lockstep") -> 
     try:
         _spin_until(executor, lambda: statuses and start.service_is_ready(), 60)
         # timed from the start call (a little conservative: includes the service round trip)
-        wall0 = time.monotonic()
+        wall0, steal0 = time.monotonic(), _steal_seconds()
         cpu0 = {p.name: _cpu_seconds(p.popen.pid) for p in group.processes}
         future = start.call_async(Trigger.Request())
         _spin_until(executor, future.done, 30)
         if not future.result().success:
             raise RuntimeError(f"simulator refused to start: {future.result().message}")
         _spin_until(executor, lambda: statuses[-1].state in DONE, 600)
-        wall = time.monotonic() - wall0
+        wall, steal = time.monotonic() - wall0, _steal_seconds() - steal0
         cpu = {p.name: (_cpu_seconds(p.popen.pid) - cpu0[p.name]) / wall * 100.0
                for p in group.processes}
     finally:
@@ -127,16 +151,27 @@ def across_processes(scenario: str, controller: str, mode: str = "lockstep") -> 
         node.destroy_node()
         context.try_shutdown()
         group.stop_all()
-    return _figures(statuses[-1], wall, cpu)
+    return _figures(statuses[-1], wall, cpu, steal)
 
 
-def _figures(status, wall: float, cpu: dict) -> dict:
+def _steal_seconds() -> float:
+    """CPU time the hypervisor gave to others (all CPUs; /proc/stat's steal column)."""
+    try:
+        fields = Path("/proc/stat").read_text().splitlines()[0].split()
+        return int(fields[8]) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return float("nan")
+
+
+def _figures(status, wall: float, cpu: dict, steal: float) -> dict:
     samples = max(1, status.sample)
     return {
         "state": ("waiting", "running", "finished", "failed")[status.state],
         "sim_time_s": round(status.sim_time, 4),
         "wall_time_s": round(wall, 3),
-        "realtime_factor": round(status.sim_time / wall, 2) if wall > 0 else None,
+        # the simulator's own figure: sim time over wall time from sample 0 to the end
+        # (the bench's wall time also holds the start handshake)
+        "realtime_factor": round(status.realtime_factor, 2),
         "samples": status.sample,
         "missed_front": status.missed_front,
         "missed_rear": status.missed_rear,
@@ -147,7 +182,47 @@ def _figures(status, wall: float, cpu: dict) -> dict:
         "latency_p50_ms": round(status.latency_p50 * 1e3, 4),
         "latency_p99_ms": round(status.latency_p99 * 1e3, 4),
         "cpu_percent": {k: round(v, 1) for k, v in cpu.items()},
+        # a virtual machine's vCPUs preempted by its host: runs with steal are the slow ones
+        "steal_ms": round(steal * 1e3, 1),
     }
+
+
+TARGETS = {"lockstep_one_process_rtf_min": 8.0, "lockstep_three_processes_rtf_min": 2.0,
+           "realtime_missed_ticks_percent_max": 0.5, "realtime_latency_p99_ms_max": 1.0}
+
+
+def repeated(run, times: int) -> dict:
+    """``run()`` ``times`` times: the median of every figure, and each run's own."""
+    runs = [run() for _ in range(times)]
+    if times == 1:
+        return runs[0]
+    merged = {}
+    for key, value in runs[0].items():
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            merged[key] = statistics.median(r[key] for r in runs)
+        elif isinstance(value, dict):
+            merged[key] = {k: statistics.median(r[key][k] for r in runs) for k in value}
+        else:
+            merged[key] = value if all(r[key] == value for r in runs) else [r[key] for r in runs]
+    merged["runs"] = runs
+    return merged
+
+
+def verdicts(report: dict) -> dict:
+    """Each target against the (median) figures of the runs it is about."""
+    out = {}
+    for name, figures in report.items():
+        if not isinstance(figures, dict) or "realtime_factor" not in figures:
+            continue
+        if name.startswith("lockstep"):
+            key = "lockstep_one_process_rtf_min" if "one_process" in name \
+                else "lockstep_three_processes_rtf_min"
+            out[name] = figures["realtime_factor"] >= TARGETS[key]
+        else:
+            out[name] = (figures["missed_ticks_percent"]
+                         <= TARGETS["realtime_missed_ticks_percent_max"]
+                         and figures["latency_p99_ms"] <= TARGETS["realtime_latency_p99_ms_max"])
+    return out
 
 
 def main() -> int:
@@ -156,19 +231,33 @@ def main() -> int:
     parser.add_argument("--scenario", default="paper_steps")
     parser.add_argument("--realtime-scenario", default="emergency_dry_asphalt")
     parser.add_argument("--controller", default="fs_sosm")
+    parser.add_argument("--priority", type=int, default=10,
+                        help="realtime_priority of the *_fifo runs (0: skip them)")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="runs of each three-process case (figures: their medians)")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
+    refusal = fifo_refusal(args.priority) if args.priority else "skipped (--priority 0)"
+    lockstep, realtime = (args.scenario, args.controller), \
+        (args.realtime_scenario, args.controller, "realtime")
     report = {
         "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0]},
-        "lockstep_one_process": in_process(args.scenario, args.controller, "lockstep"),
-        "lockstep_three_processes": across_processes(args.scenario, args.controller),
-        "realtime_1khz_one_process": in_process(args.realtime_scenario, args.controller,
-                                                "realtime"),
-        "realtime_1khz_three_processes": across_processes(args.realtime_scenario,
-                                                          args.controller, "realtime"),
-        "targets": {"lockstep_one_process_rtf": 8.0, "lockstep_three_processes_rtf": 2.0,
-                    "realtime_missed_ticks_percent_max": 0.5, "realtime_latency_p99_ms_max": 1.0},
+        "lockstep_one_process": in_process(*lockstep, "lockstep"),
+        "lockstep_three_processes": repeated(lambda: across_processes(*lockstep),
+                                             args.repeat),
+        "realtime_1khz_one_process": in_process(*realtime),
+        "realtime_1khz_three_processes": repeated(lambda: across_processes(*realtime),
+                                                  args.repeat),
     }
+    if refusal is None:
+        report["lockstep_three_processes_fifo"] = repeated(
+            lambda: across_processes(*lockstep, realtime_priority=args.priority), args.repeat)
+        report["realtime_1khz_three_processes_fifo"] = repeated(
+            lambda: across_processes(*realtime, args.priority), args.repeat)
+    else:
+        report["fifo"] = refusal
+    report["targets"] = TARGETS
+    report["meets_target"] = verdicts(report)
     emit(report, args.json)
     return 0
 

@@ -20,6 +20,38 @@ from moto_brake_sim.nodes.qos import control_qos, status_qos
 DONE = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
 
 
+class Taken:
+    """Messages kept as the bytes DDS delivered, deserialized when read (a list to read)."""
+
+    def __init__(self, msg_type):
+        self.msg_type = msg_type
+        self.raw: list[bytes] = []
+        self._decoded: dict[int, object] = {}
+
+    def append(self, data: bytes) -> None:
+        self.raw.append(data)
+
+    def __len__(self) -> int:
+        return len(self.raw)
+
+    def __getitem__(self, i: int):
+        from rclpy.serialization import deserialize_message
+
+        i = range(len(self.raw))[i]
+        if i not in self._decoded:
+            self._decoded[i] = deserialize_message(self.raw[i], self.msg_type)
+        return self._decoded[i]
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self.raw)))
+
+
+# A lockstep graph does not wait for its observers: the probe takes raw (a few us a
+# message, against ~20 us for rclpy's conversion of a VehicleState) with the deepest queue
+# DDS allows, so that it keeps up with three processes at 2-3x real time.
+PROBE_DEPTH = 5000
+
+
 class Collector:
     """Subscriptions of a test node that keep every sample of a run."""
 
@@ -27,17 +59,25 @@ class Collector:
         """With ``intra`` (the bus of an in-process graph) the controller states come by
         local delivery, copied (a local callback must not keep the message)."""
         self.node = node
-        self.truth, self.front, self.rear, self.status = [], [], [], []
+        self.status = []
         qos = control_qos()
-        keep = (lambda store: lambda m: store.append(copy.deepcopy(m))) if intra is not None \
-            else (lambda store: store.append)
-        self.subs = [
-            make_subscription(node, intra, VehicleState, f"{namespace}/vehicle_state",
-                              keep(self.truth), qos),
-            make_subscription(node, intra, SlipControllerState,
-                              f"{namespace}/controller_state/front", keep(self.front), qos),
-            make_subscription(node, intra, SlipControllerState,
-                              f"{namespace}/controller_state/rear", keep(self.rear), qos),
+        topics = ((VehicleState, f"{namespace}/vehicle_state"),
+                  (SlipControllerState, f"{namespace}/controller_state/front"),
+                  (SlipControllerState, f"{namespace}/controller_state/rear"))
+        if intra is not None:
+            self.truth, self.front, self.rear = [], [], []
+            self.subs = [make_subscription(node, intra, msg_type, topic,
+                                           lambda m, store=store: store.append(
+                                               copy.deepcopy(m)), qos)
+                         for (msg_type, topic), store in zip(topics, (self.truth, self.front,
+                                                                       self.rear))]
+        else:
+            qos.depth = PROBE_DEPTH
+            self.truth, self.front, self.rear = (Taken(t) for t, _ in topics)
+            self.subs = [node.create_subscription(msg_type, topic, store.append, qos, raw=True)
+                         for (msg_type, topic), store in zip(topics, (self.truth, self.front,
+                                                                       self.rear))]
+        self.subs += [
             node.create_subscription(SimulatorStatus, f"{namespace}/status",
                                      self.status.append, status_qos()),
         ]

@@ -46,16 +46,20 @@ def ros_arguments(namespace: str, node_name: str, params: dict) -> list[str]:
     return args
 
 
-def recorder_arguments(bag: Path, namespace: str) -> list[str]:
+def recorder_arguments(bag: Path, namespace: str, realtime_priority: int = 0) -> list[str]:
     """Arguments of the ``recorder`` executable for one run's bag."""
-    return ["--output", str(bag), "--ros-args", "-r", f"__ns:={namespace}"]
+    return ["--output", str(bag), "--ros-args", "-r", f"__ns:={namespace}",
+            "-p", f"realtime_priority:={realtime_priority}"]
 
 
 def launch(scenario: str, controller: str, mode: str = "lockstep", record: Path | None = None,
            namespace: str = "/moto", timeout: float = 600.0, log_dir: Path | None = None,
            progress: Callable[[str], None] | None = print,
-           discovery_timeout: float = 60.0) -> LaunchResult:
-    """Run ``scenario`` with ``controller`` on both wheels; record to ``record`` if given."""
+           discovery_timeout: float = 60.0, realtime_priority: int = 0) -> LaunchResult:
+    """Run ``scenario`` with ``controller`` on both wheels; record to ``record`` if given.
+    ``realtime_priority`` (1..99) runs every process under SCHED_FIFO
+    (:mod:`moto_brake_sim.nodes.scheduling`): a recorder left to the normal scheduler
+    beside it was starved (measured: a third of the samples lost)."""
     import rclpy
     from rclpy.context import Context
     from rclpy.experimental import EventsExecutor
@@ -84,17 +88,19 @@ def launch(scenario: str, controller: str, mode: str = "lockstep", record: Path 
         if record is not None:
             bag = Path(record)
             group.start_node("recorder", "moto_brake_eval", "recorder",
-                             recorder_arguments(bag, namespace))
+                             recorder_arguments(bag, namespace, realtime_priority))
         for wheel in WHEELS:
             group.start_node(f"controller_{wheel}", "moto_brake_control", "slip_controller",
                              ros_arguments(namespace, f"slip_controller_{wheel}", {
                                  "wheel": wheel, "config": controller,
-                                 "use_sim_time": lockstep}))
+                                 "use_sim_time": lockstep,
+                                 "realtime_priority": realtime_priority}))
         sim = group.start_node("simulator", "moto_brake_sim", "simulator",
                                ros_arguments(namespace, "simulator", {
                                    "scenario": scenario, "mode": mode, "autostart": False,
                                    "exit_on_finish": True,
-                                   "extra_subscribers": 1 if record is not None else 0}))
+                                   "extra_subscribers": 1 if record is not None else 0,
+                                   "realtime_priority": realtime_priority}))
 
         def spin_until(predicate, limit, what):
             deadline = time.monotonic() + limit

@@ -50,6 +50,7 @@ from moto_brake_control.controller import (CONTROLLER_CODES, FAULT_INVALID, FAUL
                                            SlipController)
 from moto_brake_control.sample_sync import SampleAssembler
 from moto_brake_control.replay import config_document
+from moto_brake_sim.nodes import scheduling
 from moto_brake_sim.nodes.intra import IntraProcess, make_publisher, make_subscription
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 from moto_brake_sim.nodes.runner import run_nodes
@@ -107,6 +108,8 @@ class SlipControllerNode(Node):
             "stale_timeout", 0.05, _descriptor(
                 "age [s] of the last complete sample that trips the watchdog", 1e-3, 10.0)
         ).value
+
+        self.realtime_priority = scheduling.declare(self)
 
         self.config = self._config_from_parameters({})
         reasons = validate_controller_config(self.config)

@@ -23,6 +23,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="wall seconds before the run is abandoned")
     parser.add_argument("--logs", type=Path, metavar="DIR",
                         help="write each process's output to DIR/<name>.log")
+    parser.add_argument("--realtime-priority", type=int, default=0, metavar="N",
+                        help="run the simulator and controllers under SCHED_FIFO priority N "
+                             "(1-99; needs CAP_SYS_NICE or ulimit -r >= N); 0: normal")
     parser.set_defaults(func=run)
 
 
@@ -33,8 +36,12 @@ def run(args: argparse.Namespace) -> int:
         print(f"moto-brake launch: --record {args.record} exists; choose a new directory",
               file=sys.stderr)
         return 2
+    if not 0 <= args.realtime_priority <= 99:
+        print(f"moto-brake launch: --realtime-priority {args.realtime_priority} must be in "
+              f"0..99", file=sys.stderr)
+        return 2
     result = launch(args.scenario, args.controller, args.mode, args.record, args.namespace,
-                    args.timeout, args.logs)
+                    args.timeout, args.logs, realtime_priority=args.realtime_priority)
     if result.exit_code:
         for name, text in result.logs.items():
             if text and result.return_codes.get(name):

@@ -36,6 +36,7 @@ import time
 from datetime import datetime
 
 from moto_brake_sim import ros_env
+from moto_brake_sim.nodes import scheduling
 
 DEFAULT_NAMESPACE = "/moto"
 CLOCK_TOPIC = "/clock"
@@ -225,7 +226,16 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(sig, lambda signum, _frame: stop.append(signum))
     node = rclpy.create_node("recorder")
     try:
-        return _record(node, _declare(node, options), stop, EventsExecutor)
+        try:
+            declared = _declare(node, options)
+            # beside a graph under SCHED_FIFO a recorder under the normal scheduler starves
+            priority = scheduling.declare(node)
+            if priority:
+                scheduling.use_fifo(priority)
+        except (ValueError, PermissionError) as exc:
+            print(f"recorder: {exc}", file=sys.stderr)
+            return 2
+        return _record(node, declared, stop, EventsExecutor)
     finally:
         node.destroy_node()
         if rclpy.ok():

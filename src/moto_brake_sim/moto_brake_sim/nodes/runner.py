@@ -17,6 +17,7 @@ import time
 from typing import Callable, Iterable
 
 from moto_brake_sim import ros_env
+from moto_brake_sim.nodes import scheduling
 
 
 class ExitRequest:
@@ -95,7 +96,8 @@ def run_nodes(factory: Callable, argv: list[str] | None = None,
 
     A node may have ``exit_request`` set to the loop's :class:`ExitRequest` (done here for
     every node with an ``exit_request`` attribute of None). Errors of the given types
-    while building the nodes are start-up refusals: one line on stderr, exit status 2.
+    while building the nodes are start-up refusals: one line on stderr, exit status 2; so
+    is a ``realtime_priority`` (:mod:`.scheduling`) the system does not grant.
     """
     ros_env.prepare()
     import rclpy
@@ -115,7 +117,10 @@ def run_nodes(factory: Callable, argv: list[str] | None = None,
     try:
         try:
             nodes = list(factory(context))
-        except errors as exc:
+            priority = scheduling.requested_priority(nodes)
+            if priority:
+                scheduling.use_fifo(priority)
+        except (*errors, PermissionError) as exc:
             print(f"{prog}: {exc}", file=sys.stderr)
             return 2
         executor = EventsExecutor(context=context)

@@ -37,6 +37,7 @@ from std_srvs.srv import Trigger
 
 from moto_brake_msgs.msg import (BrakeTorqueCommand, SimulatorStatus, SlipSetpoint,
                                  VehicleSpeed, VehicleState, WheelSpeeds)
+from moto_brake_sim.nodes import scheduling
 from moto_brake_sim.nodes.intra import (CountedPublisher, IntraProcess, make_publisher,
                                         make_subscription)
 from moto_brake_sim.nodes.qos import control_qos, status_qos
@@ -97,6 +98,7 @@ class SimulatorNode(Node):
         self.clock_period = p("clock_period", 0.01, "sim-time seconds between /clock "
                               "messages (0: every sample); keep it below the controllers' "
                               "stale_timeout")
+        self.realtime_priority = scheduling.declare(self)
         for name, value in (("answer_timeout", self.answer_timeout),
                             ("clock_period", self.clock_period),
                             ("max_misses", self.max_misses),
