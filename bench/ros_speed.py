@@ -43,7 +43,7 @@ from moto_brake_msgs.msg import SimulatorStatus  # noqa: E402
 from moto_brake_eval.launch import ros_arguments  # noqa: E402
 from moto_brake_eval.nodes.graph import compose  # noqa: E402
 from moto_brake_eval.processes import ProcessGroup  # noqa: E402
-from moto_brake_sim.nodes import runner  # noqa: E402
+from moto_brake_sim.nodes import runner, scheduling  # noqa: E402
 from moto_brake_sim.nodes.qos import status_qos  # noqa: E402
 
 DONE = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
@@ -95,17 +95,6 @@ def _cpu_seconds(pid: int) -> float:
         return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
     except (OSError, IndexError, ValueError):
         return float("nan")
-
-
-def fifo_refusal(priority: int) -> str | None:
-    """Why this process may not use SCHED_FIFO at ``priority`` (None: it may)."""
-    try:
-        before = os.sched_getscheduler(0), os.sched_getparam(0)
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-        os.sched_setscheduler(0, *before)
-        return None
-    except (AttributeError, OSError) as exc:
-        return f"SCHED_FIFO {priority} refused here: {exc}"
 
 
 def across_processes(scenario: str, controller: str, mode: str = "lockstep",
@@ -237,7 +226,7 @@ def main() -> int:
                         help="runs of each three-process case (figures: their medians)")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
-    refusal = fifo_refusal(args.priority) if args.priority else "skipped (--priority 0)"
+    refusal = scheduling.fifo_refusal(args.priority) if args.priority else "skipped (--priority 0)"
     lockstep, realtime = (args.scenario, args.controller), \
         (args.realtime_scenario, args.controller, "realtime")
     report = {

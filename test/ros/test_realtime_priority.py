@@ -13,13 +13,7 @@ SCHED_FIFO = 1
 
 
 def _fifo_allowed() -> bool:
-    try:
-        before = os.sched_getscheduler(0), os.sched_getparam(0)
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(5))
-        os.sched_setscheduler(0, *before)
-        return True
-    except (AttributeError, OSError):
-        return False
+    return scheduling.fifo_refusal(5) is None
 
 
 def _policies(pid: int) -> dict[str, int]:

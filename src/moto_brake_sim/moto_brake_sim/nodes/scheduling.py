@@ -38,6 +38,18 @@ def requested_priority(nodes) -> int:
     return max((getattr(n, "realtime_priority", 0) for n in nodes), default=0)
 
 
+def fifo_refusal(priority: int) -> str | None:
+    """Why this process may not use SCHED_FIFO at ``priority``; None when it may (tried on
+    the calling thread and put back)."""
+    try:
+        before = os.sched_getscheduler(0), os.sched_getparam(0)
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        os.sched_setscheduler(0, *before)
+        return None
+    except (AttributeError, OSError) as exc:
+        return f"SCHED_FIFO {priority} refused here: {exc}"
+
+
 def use_fifo(priority: int) -> int:
     """Put every thread of this process (threads started later inherit it) under SCHED_FIFO
     at ``priority``; returns how many threads. PermissionError says what is missing."""
