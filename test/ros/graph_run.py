@@ -34,9 +34,11 @@ class Taken:
     def __len__(self) -> int:
         return len(self.raw)
 
-    def __getitem__(self, i: int):
+    def __getitem__(self, i):
         from rclpy.serialization import deserialize_message
 
+        if isinstance(i, slice):
+            return [self[j] for j in range(len(self.raw))[i]]
         i = range(len(self.raw))[i]
         if i not in self._decoded:
             self._decoded[i] = deserialize_message(self.raw[i], self.msg_type)
@@ -101,8 +103,13 @@ class Collector:
         if not self.finished():
             return False
         final = self.status[-1].sample  # the state after the last command
-        return (bool(self.truth) and self.truth[-1].sample >= final and
-                all(s and s[-1].sample >= final - 1 for s in (self.front, self.rear)))
+        if not self.truth or self.truth[-1].sample < final:
+            return False
+        # the controllers answer what went out: the sample before the final state, or an
+        # earlier one when a realtime run caught up several periods in its last tick
+        sent = [m.sample for m in self.truth[-3:] if m.sample < final]
+        last = max(sent) if sent else final - 1
+        return all(s and s[-1].sample >= last for s in (self.front, self.rear))
 
     def record(self, dt: float, **meta):
         return record_from_messages(by_sample(self.truth), by_sample(self.front),

@@ -49,10 +49,12 @@ def request_start(executor, node):
     assert future.result().success, future.result().message
 
 
-# The probe sees the controllers' state publishers before their writers have matched its
-# readers (discovery is two-sided and not observable from the reader), so the first
-# controller states of a fast start can miss the probe: the run itself is complete (no
-# misses asserted first); one rerun, as for the crash test.
+# The probe starts the run once it has the controllers' latched configurations, i.e. once
+# their writers have matched its readers; that its state readers were matched too is
+# inferred from the order in which discovery announces them (the controllers publish
+# their state for every sample, so a matched reader gets it from sample 0 on). That order
+# is Fast DDS's, not a guarantee: one rerun, as for the crash test, and a failure names
+# the samples the probe missed after asserting the run itself had none.
 @pytest.mark.flaky(reruns=1)
 @pytest.mark.parametrize("controller", ["sosm", "fs_sosm"])
 def test_separate_processes_reproduce_offline(rclpy_context, processes, controller):
@@ -66,7 +68,9 @@ def test_separate_processes_reproduce_offline(rclpy_context, processes, controll
     ros = collector.record(offline.dt, scenario="paper_steps", controller=controller,
                            cutout_speed=offline.cutout_speed)
     assert len(ros) == len(offline), \
-        f"probe missed samples {sorted(set(range(len(offline))) - set(ros.k.tolist()))[:20]}"
+        f"probe missed samples {sorted(set(range(len(offline))) - set(ros.k.tolist()))[:20]} " \
+        f"(first samples: truth {[m.sample for m in collector.truth[:2]]}, front " \
+        f"{[m.sample for m in collector.front[:2]]}, rear {[m.sample for m in collector.rear[:2]]})"
     for column in ("torque_cmd_f", "torque_cmd_r", "s_f", "s_r", "x", "v"):
         np.testing.assert_array_equal(getattr(ros, column), getattr(offline, column),
                                       err_msg=column)

@@ -133,3 +133,13 @@ def test_local_delivery_gives_each_subscriber_its_form(rclpy_context):
     assert tuples == [codec.values(sent)] * 2
     assert [codec.values(m) for m in messages] == [codec.values(sent)] * 2
     node.destroy_node()
+
+
+def test_a_message_unlike_the_tuples_the_code_builds_is_refused():
+    from moto_brake_control.nodes.slip_controller import COMMAND_FIELDS, STATE_FIELDS
+
+    assert FlatCodec(message_types()["BrakeTorqueCommand"], COMMAND_FIELDS)
+    assert FlatCodec(message_types()["SlipControllerState"], STATE_FIELDS)
+    swapped = COMMAND_FIELDS[:-2] + (COMMAND_FIELDS[-1], COMMAND_FIELDS[-2])
+    with pytest.raises(TypeError, match="BrakeTorqueCommand has the fields .* this code fills"):
+        FlatCodec(message_types()["BrakeTorqueCommand"], swapped)

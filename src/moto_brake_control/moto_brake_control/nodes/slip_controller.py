@@ -33,7 +33,6 @@ from __future__ import annotations
 import sys
 from array import array
 
-from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor,
                                 SetParametersResult)
 from rclpy.clock import Clock, ClockType
@@ -57,6 +56,13 @@ from moto_brake_sim.nodes.runner import run_nodes
 from moto_brake_sim.nodes.wire import FlatCodec
 
 WHEELS = ("front", "rear")
+HEADER = ("stamp_sec", "stamp_nanosec", "frame_id")
+# the tuples _publish builds, field by field (nodes.wire refuses a message that differs)
+COMMAND_FIELDS = HEADER + ("sample", "wheel", "torque", "mode")
+STATE_FIELDS = HEADER + ("sample", "wheel", "controller", "phase", "mode", "region", "slip",
+                         "slip_setpoint", "sliding_variable", "sliding_variable_rate",
+                         "z_max", "alpha", "gain", "torque_rate", "torque", "vehicle_speed",
+                         "fault_flags", "region_switches")
 
 
 class StartupError(RuntimeError):
@@ -125,9 +131,12 @@ class SlipControllerNode(Node):
         qos = control_qos()
         self.cmd_pub = make_publisher(self, intra, BrakeTorqueCommand,
                                       f"brake_torque/{self.wheel}", qos,
-                                      FlatCodec(BrakeTorqueCommand))
+                                      FlatCodec(BrakeTorqueCommand, COMMAND_FIELDS))
+        # published for every sample, readers or not (~2 us as raw CDR): a reader is served
+        # from the moment DDS matches it, not from when this node hears of the match
         self.state_pub = make_publisher(self, intra, SlipControllerState,
-                                        f"controller_state/{self.wheel}", qos)
+                                        f"controller_state/{self.wheel}", qos,
+                                        FlatCodec(SlipControllerState, STATE_FIELDS))
         # The effective configuration, latched: a bag of the run then holds what
         # `moto-brake replay-check` needs to rebuild this controller.
         self.config_pub = self.create_publisher(String, f"controller_config/{self.wheel}",
@@ -150,9 +159,6 @@ class SlipControllerNode(Node):
             self, intra, SlipSetpoint, f"slip_setpoint/{self.wheel}",
             lambda m: self._on_input(self.sync.setpoint(m[s_k], m[s_slip], m[s_last])),
             qos, codec=sp)
-        self._stamp = Time()
-        self._state = SlipControllerState(wheel=self.wheel_code,
-                                          controller=self.controller_code)
         self._last_input = None
         self._samples = 0  # complete samples answered; the watchdog dates them
         self._samples_seen = 0
@@ -257,32 +263,15 @@ class SlipControllerNode(Node):
 
     def _publish(self, sample: int, stamp_ns: int, out, extra_flags: int) -> None:
         sec, nanosec = divmod(stamp_ns, 1_000_000_000)
-        # BrakeTorqueCommand: header, sample, wheel, torque, mode
         self.cmd_pub.publish_values((sec, nanosec, "", sample, self.wheel_code, out.torque,
-                                     out.mode))
-        if not self.state_pub.get_subscription_count():
-            return  # nobody watches the internals: skip serialising them
-        stamp = self._stamp
-        stamp.sec, stamp.nanosec = sec, nanosec
-        st = self._state
-        st.header.stamp = stamp
-        st.sample = sample
-        st.phase = out.phase
-        st.mode = out.mode
-        st.region = out.region
-        st.slip = out.slip
-        st.slip_setpoint = out.setpoint
-        st.sliding_variable = out.s
-        st.sliding_variable_rate = out.s_dot_hat
-        st.z_max = out.z_max
-        st.alpha = out.alpha
-        st.gain = out.V
-        st.torque_rate = out.torque_rate
-        st.torque = out.torque
-        st.vehicle_speed = self._last_input.vehicle_speed
-        st.fault_flags = (out.fault_flags & ~FAULT_INVALID) | extra_flags if extra_flags else out.fault_flags
-        st.region_switches = out.region_switches
-        self.state_pub.publish(st)
+                                     out.mode))  # COMMAND_FIELDS
+        flags = (out.fault_flags & ~FAULT_INVALID) | extra_flags if extra_flags \
+            else out.fault_flags
+        self.state_pub.publish_values((  # STATE_FIELDS
+            sec, nanosec, "", sample, self.wheel_code, self.controller_code, out.phase,
+            out.mode, out.region, out.slip, out.setpoint, out.s, out.s_dot_hat, out.z_max,
+            out.alpha, out.V, out.torque_rate, out.torque, self._last_input.vehicle_speed,
+            flags, out.region_switches))
 
 
 def _descriptor(text, lo=None, hi=None, read_only=False):

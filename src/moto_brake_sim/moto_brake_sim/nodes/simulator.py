@@ -120,10 +120,14 @@ class SimulatorNode(Node):
         qos = control_qos()
         pub = lambda msg_type, topic: make_publisher(self, intra, msg_type, topic, qos)  # noqa: E731
         # the two messages of every sample go out as tuples, serialized by nodes.wire
+        header = ("stamp_sec", "stamp_nanosec", "frame_id")
         self.wheel_pub = make_publisher(self, intra, WheelSpeeds, "wheel_speeds", qos,
-                                        FlatCodec(WheelSpeeds))
+                                        FlatCodec(WheelSpeeds, header + (
+                                            "sample", "front", "rear", "front_valid",
+                                            "rear_valid")))
         self.speed_pub = make_publisher(self, intra, VehicleSpeed, "vehicle_speed", qos,
-                                        FlatCodec(VehicleSpeed))
+                                        FlatCodec(VehicleSpeed, header + (
+                                            "sample", "speed", "valid")))
         self.truth_pub = pub(VehicleState, "vehicle_state")
         self.setpoint_pubs = [pub(SlipSetpoint, f"slip_setpoint/{w}") for w in WHEELS]
         self.clock_pub = CountedPublisher(self, ClockMsg, "/clock", qos)

@@ -3,16 +3,19 @@ loop.
 
 rclpy turns every message it takes into Python objects (the message, its Header, its Time:
 ~10 us a message idle here, several times that in the loaded three-process loop), and
-every message published back (~3.5 us). The
-control messages are a ``std_msgs/Header`` followed by fixed-size fields, so their CDR form
-(XCDR1 little endian, what Fast DDS sends for ROS 2 types; OMG DDS-XTypes 1.3, 7.4.3:
-each primitive aligned to its size, offsets counted after the 4-byte encapsulation header)
-is one ``struct`` layout per alignment after ``frame_id``. A subscription taken raw gets
-the bytes; :meth:`FlatCodec.decode` makes them a flat tuple of field values in declaration
-order, header first: ``(stamp_sec, stamp_nanosec, frame_id, field1, field2, ...)``, and
-:meth:`FlatCodec.encode` makes such a tuple the bytes rclpy's serializer would write.
-Bytes in any other encapsulation go through rclpy's own deserializer, so the tuple is the
-same whoever sent them.
+every message it publishes back (~3.5 us). The control messages are a ``std_msgs/Header``
+followed by fixed-size fields, so their CDR form is one ``struct`` layout per alignment
+after ``frame_id``: XCDR1 little endian, what Fast DDS sends for ROS 2 types (encapsulation
+identifier CDR_LE = 0x0001: OMG DDS-RTPS 2.5 section 10.5, DDS-XTypes 1.3 section
+7.6.2.1.2; each primitive aligned to its size, offsets counted after the 4-byte
+encapsulation header: DDS-XTypes 1.3 section 7.4.3).
+
+A subscription taken raw gets the bytes; :meth:`FlatCodec.decode` makes them a flat tuple
+of field values in declaration order, header first: ``(stamp_sec, stamp_nanosec,
+frame_id, field1, field2, ...)``, and :meth:`FlatCodec.encode` makes such a tuple bytes
+that rclpy's deserializer reads back (padding bytes are zero; rclpy leaves them as they
+were in its buffer). Bytes in any other encapsulation go through rclpy's own
+deserializer, so the tuple is the same whoever sent them.
 """
 from __future__ import annotations
 
@@ -27,9 +30,13 @@ _PRIMITIVES = {"boolean": "?", "octet": "B", "uint8": "B", "int8": "b", "char": 
 
 
 class FlatCodec:
-    """Decoder of one message type: a ``std_msgs/Header`` then fixed-size primitives."""
+    """Coder of one message type: a ``std_msgs/Header`` then fixed-size primitives.
 
-    def __init__(self, msg_type):
+    ``expected``: the names the code that builds or reads tuples positionally relies on; a
+    message definition with other fields (or another order) is refused here, not
+    serialized wrongly."""
+
+    def __init__(self, msg_type, expected: tuple[str, ...] | None = None):
         fields = list(msg_type.get_fields_and_field_types().items())
         if not fields or fields[0] != ("header", "std_msgs/Header"):
             raise TypeError(f"{msg_type.__name__}: the first field must be "
@@ -42,6 +49,9 @@ class FlatCodec:
             codes.append(_PRIMITIVES[type_name])
         self.msg_type = msg_type
         self.fields = ("stamp_sec", "stamp_nanosec", "frame_id") + tuple(n for n, _ in fields[1:])
+        if expected is not None and tuple(expected) != self.fields:
+            raise TypeError(f"{msg_type.__name__} has the fields {self.fields}; this code "
+                            f"fills {tuple(expected)}")
         self._names = tuple(n for n, _ in fields[1:])
         # one layout per start offset modulo 8 (the largest alignment of XCDR1)
         formats = [_tail_format(codes, start) for start in range(8)]
