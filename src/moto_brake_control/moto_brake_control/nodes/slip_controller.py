@@ -3,8 +3,9 @@
 Subscribes (relative to the node namespace, default ``/moto``):
   ``wheel_speeds`` (WheelSpeeds), ``vehicle_speed`` (VehicleSpeed),
   ``slip_setpoint/<wheel>`` (SlipSetpoint)
-Publishes:
+Publishes, per answered sample:
   ``brake_torque/<wheel>`` (BrakeTorqueCommand), ``controller_state/<wheel>`` (SlipControllerState)
+All five are taken or published as raw CDR (:mod:`moto_brake_sim.nodes.wire`).
 
 A command answers sample ``k`` once wheel speed, vehicle speed (and, with
 ``sync_setpoint``, the set-point) of sample ``k`` are in (:mod:`..sample_sync`), so a
@@ -15,7 +16,8 @@ parameters to it.
 Parameters: ``wheel`` (front|rear), ``config`` (a controller YAML by name or path whose
 values become the defaults), every entry of :data:`moto_brake_control.config.PARAMETERS`
 (``controller``, ``front.V``, ...), ``wheel_radius`` (0: from the vehicle file),
-``sync_setpoint``, ``default_setpoint``, ``stale_timeout``. Gains that break (4)/(17)/(19)
+``sync_setpoint``, ``default_setpoint``, ``stale_timeout``, ``realtime_priority``
+(:mod:`moto_brake_sim.nodes.scheduling`). Gains that break (4)/(17)/(19)
 are refused at start-up (exit status 2) and at ``set_parameters`` (the reason says which
 inequality).
 

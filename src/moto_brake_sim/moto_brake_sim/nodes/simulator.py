@@ -1,10 +1,11 @@
 """``simulator``: the motorcycle braking model as a ROS 2 node.
 
-Publishes (relative to the namespace, default ``/moto``), one message of each per sample k:
-  ``wheel_speeds`` (WheelSpeeds), ``vehicle_speed`` (VehicleSpeed),
-  ``vehicle_state`` (VehicleState, ground truth), ``slip_setpoint/front|rear``
-  (SlipSetpoint, unless ``publish_setpoints`` is false), ``/clock``;
-  ``status`` (SimulatorStatus, 10 Hz and at the end; TRANSIENT_LOCAL).
+Publishes (relative to the namespace, default ``/moto``): per sample k ``wheel_speeds``
+(WheelSpeeds) and ``vehicle_speed`` (VehicleSpeed), as raw CDR (:mod:`.wire`), and
+``vehicle_state`` (VehicleState, ground truth) while somebody subscribes;
+``slip_setpoint/front|rear`` (SlipSetpoint, unless ``publish_setpoints`` is false) where
+the scenario's set-point changes, naming the samples it holds for; ``/clock`` every
+``clock_period``; ``status`` (SimulatorStatus, 10 Hz and at the end; TRANSIENT_LOCAL).
 Subscribes: ``brake_torque/front|rear`` (BrakeTorqueCommand).
 Services: ``~/start``, ``~/reset`` (std_srvs/Trigger).
 
