@@ -58,6 +58,8 @@ def record_from_bag(bag: Path | str, namespace: str = "/moto") -> RunRecord:
     span_ns = _ns(last.header.stamp) - _ns(first.header.stamp)
     dt_ns = round(span_ns / (ks[-1] - ks[0]))
     dt = dt_ns / 1e9
+    if statuses and statuses[-1].mode == statuses[-1].MODE_LOCKSTEP:
+        _require_every_sample(bag, topics, streams)
     scenario = statuses[-1].scenario if statuses else ""
     controller = ""
     for key in ("front", "rear"):
@@ -69,6 +71,22 @@ def record_from_bag(bag: Path | str, namespace: str = "/moto") -> RunRecord:
                                   scenario=scenario, controller=controller,
                                   cutout_speed=_cutout_speed(scenario))
     return record
+
+
+def _require_every_sample(bag, topics: dict[str, str], streams: dict[str, dict]) -> None:
+    """A lockstep run publishes every sample: where all its streams were recorded (a
+    recording may start or stop mid-run), a missing sample is a message the recording lost
+    (a subscriber slower than the run), and figures over the rest would be wrong."""
+    present = {key: streams[key] for key in ("truth", "front", "rear") if streams[key]}
+    lo = max(min(v) for v in present.values())
+    hi = min(max(v) for v in present.values())
+    for key, samples in present.items():
+        missing = [k for k in range(lo, hi + 1) if k not in samples]
+        if missing:
+            raise BagError(
+                f"{bag}: {topics[key]} lacks {len(missing)} of the samples {lo}..{hi} of this "
+                f"lockstep run (first: {missing[:5]}): the recording lost messages; record "
+                f"with a subscriber that keeps up (moto-brake launch --record)")
 
 
 def _ns(stamp) -> int:
