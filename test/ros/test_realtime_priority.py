@@ -77,7 +77,7 @@ def test_a_refused_policy_leaves_no_thread_changed(monkeypatch):
 
 def test_a_launch_under_fifo_records_every_sample(tmp_path):
     """The recorder runs at the graph's priority: left to the normal scheduler beside three
-    FIFO processes it lost a third of the samples."""
+    FIFO processes it kept only 35-55 % of the samples."""
     if not _fifo_allowed():
         pytest.skip("SCHED_FIFO is not permitted here")
     from moto_brake_eval.bag.reader import read_messages

@@ -59,7 +59,7 @@ def launch(scenario: str, controller: str, mode: str = "lockstep", record: Path 
     """Run ``scenario`` with ``controller`` on both wheels; record to ``record`` if given.
     ``realtime_priority`` (1..99) runs every process under SCHED_FIFO
     (:mod:`moto_brake_sim.nodes.scheduling`): a recorder left to the normal scheduler
-    beside it was starved (measured: a third of the samples lost)."""
+    beside it was starved (measured: it kept 35-55 % of the samples)."""
     import rclpy
     from rclpy.context import Context
     from rclpy.experimental import EventsExecutor
