@@ -239,12 +239,6 @@ class SimulatorNode(Node):
         k = sample.k
         stamp = _stamp(sample.t)
         truth, setpoints, clock = self._msgs
-        # Topics nobody listens to are not serialised: ground truth and /clock cost as much
-        # as the physics step when nobody records them.
-        if self.publish_clock and k % self._clock_every == 0 and \
-                self.clock_pub.get_subscription_count():
-            clock.clock = stamp
-            self.clock_pub.publish(clock)
         if self.publish_setpoints:
             # a set-point only where it changes, naming the samples it holds for: two
             # messages per sample fewer, and the controllers still pair by sample index
@@ -257,9 +251,6 @@ class SimulatorNode(Node):
                 msg.last_sample = self._setpoint_last[i] = self.sim.setpoint_last_sample(i)
                 msg.slip = value
                 self.setpoint_pubs[i].publish(msg)
-        if self.truth_pub.get_subscription_count():
-            self._fill_truth(truth, stamp, k)
-            self.truth_pub.publish(truth)
         sec, nanosec = stamp.sec, stamp.nanosec
         self.speed_pub.publish_values((sec, nanosec, "", k, sample.v, sample.valid_v))
         wheel_speeds = (sec, nanosec, "", k, sample.w_f, sample.w_r, sample.valid_f,
@@ -271,8 +262,18 @@ class SimulatorNode(Node):
             # realtime commands answer older samples too: keep when each went out
             self._sent_at[k] = now
             self._sent_at.pop(k - 1000, None)
-        # last: the wheel speeds complete a controller's input
+        # the wheel speeds complete a controller's input
         self.wheel_pub.publish_values(wheel_speeds)
+        # Nobody waits for these: they go out after the sample, off the loop's critical
+        # path, and only to listeners (serialising the ground truth costs about as much as
+        # the physics step). The state is still x_k: the model advances only on the answers.
+        if self.truth_pub.get_subscription_count():
+            self._fill_truth(truth, stamp, k)
+            self.truth_pub.publish(truth)
+        if self.publish_clock and k % self._clock_every == 0 and \
+                self.clock_pub.get_subscription_count():
+            clock.clock = stamp
+            self.clock_pub.publish(clock)
 
     def _fill_truth(self, msg: VehicleState, stamp: Time, k: int) -> None:
         s = self.sim.state
