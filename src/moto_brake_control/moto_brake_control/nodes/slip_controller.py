@@ -55,13 +55,12 @@ from moto_brake_sim.nodes import scheduling
 from moto_brake_sim.nodes.intra import IntraProcess, make_publisher, make_subscription
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 from moto_brake_sim.nodes.runner import run_nodes
-from moto_brake_sim.nodes.wire import FlatCodec
+from moto_brake_sim.nodes.wire import HEADER_FIELDS, FlatCodec
 
 WHEELS = ("front", "rear")
-HEADER = ("stamp_sec", "stamp_nanosec", "frame_id")
 # the tuples _publish builds, field by field (nodes.wire refuses a message that differs)
-COMMAND_FIELDS = HEADER + ("sample", "wheel", "torque", "mode")
-STATE_FIELDS = HEADER + ("sample", "wheel", "controller", "phase", "mode", "region", "slip",
+COMMAND_FIELDS = HEADER_FIELDS + ("sample", "wheel", "torque", "mode")
+STATE_FIELDS = HEADER_FIELDS + ("sample", "wheel", "controller", "phase", "mode", "region", "slip",
                          "slip_setpoint", "sliding_variable", "sliding_variable_rate",
                          "z_max", "alpha", "gain", "torque_rate", "torque", "vehicle_speed",
                          "fault_flags", "region_switches")

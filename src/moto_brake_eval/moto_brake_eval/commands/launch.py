@@ -36,9 +36,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"moto-brake launch: --record {args.record} exists; choose a new directory",
               file=sys.stderr)
         return 2
-    if not 0 <= args.realtime_priority <= 99:
+    from moto_brake_sim.nodes.scheduling import MAX_PRIORITY
+
+    if not 0 <= args.realtime_priority <= MAX_PRIORITY:
         print(f"moto-brake launch: --realtime-priority {args.realtime_priority} must be in "
-              f"0..99", file=sys.stderr)
+              f"0..{MAX_PRIORITY}", file=sys.stderr)
         return 2
     result = launch(args.scenario, args.controller, args.mode, args.record, args.namespace,
                     args.timeout, args.logs, realtime_priority=args.realtime_priority)

@@ -2,9 +2,10 @@
 
 Across processes each sample wakes a thread in another process several times over (a DDS
 receive thread, then the executor's), and under the normal scheduler a woken thread may
-wait for a core behind whatever runs there. Measured here (2 cores, ``bench/ros_speed.py``):
-the three-process realtime run's command latency p99 fell from 1.3-2.4 ms to 0.5-0.9 ms
-and the lockstep run went from 1.3-2.5x to 2.0-3.0x real time under SCHED_FIFO priority 10.
+wait for a core behind whatever runs there. Measured here (2 cores, ``bench/ros_speed.py``,
+18 runs each): under SCHED_FIFO priority 10 the three-process realtime run's command
+latency p99 fell from a median of 1.8 ms to 0.72 ms, and the lockstep run went from a
+median of 1.7x to 2.2x real time.
 ``chrt -f 10 <executable>`` does the same from outside; the parameter keeps it in the
 node's configuration. A FIFO thread that never blocked would starve the core, but every
 thread of ours blocks each sample and the kernel keeps 5 % of each second for the others

@@ -43,7 +43,7 @@ from moto_brake_sim.nodes.intra import (CountedPublisher, IntraProcess, make_pub
                                         make_subscription)
 from moto_brake_sim.nodes.qos import control_qos, status_qos
 from moto_brake_sim.nodes.runner import run_nodes
-from moto_brake_sim.nodes.wire import FlatCodec
+from moto_brake_sim.nodes.wire import HEADER_FIELDS, FlatCodec
 from moto_brake_sim.timing import Window
 
 WHEELS = ("front", "rear")
@@ -121,13 +121,12 @@ class SimulatorNode(Node):
         qos = control_qos()
         pub = lambda msg_type, topic: make_publisher(self, intra, msg_type, topic, qos)  # noqa: E731
         # the two messages of every sample go out as tuples, serialized by nodes.wire
-        header = ("stamp_sec", "stamp_nanosec", "frame_id")
         self.wheel_pub = make_publisher(self, intra, WheelSpeeds, "wheel_speeds", qos,
-                                        FlatCodec(WheelSpeeds, header + (
+                                        FlatCodec(WheelSpeeds, HEADER_FIELDS + (
                                             "sample", "front", "rear", "front_valid",
                                             "rear_valid")))
         self.speed_pub = make_publisher(self, intra, VehicleSpeed, "vehicle_speed", qos,
-                                        FlatCodec(VehicleSpeed, header + (
+                                        FlatCodec(VehicleSpeed, HEADER_FIELDS + (
                                             "sample", "speed", "valid")))
         self.truth_pub = pub(VehicleState, "vehicle_state")
         self.setpoint_pubs = [pub(SlipSetpoint, f"slip_setpoint/{w}") for w in WHEELS]

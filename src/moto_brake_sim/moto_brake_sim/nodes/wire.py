@@ -23,6 +23,7 @@ import struct
 
 CDR_LE = b"\x00\x01"
 _ENCAPSULATION = CDR_LE + b"\x00\x00"  # CDR little endian, no options
+HEADER_FIELDS = ("stamp_sec", "stamp_nanosec", "frame_id")  # the tuples' first three
 _HEADER = struct.Struct("<iII")  # stamp.sec, stamp.nanosec, frame_id length (with its NUL)
 _PRIMITIVES = {"boolean": "?", "octet": "B", "uint8": "B", "int8": "b", "char": "B",
                "int16": "h", "uint16": "H", "int32": "i", "uint32": "I",
@@ -48,7 +49,7 @@ class FlatCodec:
                                 f"fixed-size primitive")
             codes.append(_PRIMITIVES[type_name])
         self.msg_type = msg_type
-        self.fields = ("stamp_sec", "stamp_nanosec", "frame_id") + tuple(n for n, _ in fields[1:])
+        self.fields = HEADER_FIELDS + tuple(n for n, _ in fields[1:])
         if expected is not None and tuple(expected) != self.fields:
             raise TypeError(f"{msg_type.__name__} has the fields {self.fields}; this code "
                             f"fills {tuple(expected)}")
