@@ -7,9 +7,11 @@ Targets (issue 5, this 2-core machine): lockstep >= 8x real time in one process 
 >= 2x across processes; realtime at 1 kHz with <= 0.5 % missed ticks and command latency
 p99 <= 1 ms.
 
-The three-process runs go twice where the system allows SCHED_FIFO: with the normal
-scheduler and with ``realtime_priority`` (``--priority``, default 10) on every node
-(``*_fifo``); where it does not, the report says why instead. Each three-process case runs
+The three-process runs go three times where the system allows it: with the normal
+scheduler; with ``realtime_priority`` (``--priority``, default 10) on every node
+(``*_fifo``); and with that and the simulator's ``cpu_dma_latency`` (``--dma-latency``,
+default 0: cores poll instead of halting while a sample is in flight; ``*_rt``).
+Where the system refuses one, the report says why instead. Each three-process case runs
 ``--repeat`` times (default 3): its figures are the medians, each run is under ``runs``
 with the hypervisor's steal time during it (``steal_ms``: on this VM the slow runs are the
 ones whose vCPUs were preempted). ``meets_target`` compares the medians with the targets.
@@ -40,7 +42,7 @@ from rclpy.signals import SignalHandlerOptions  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
 from moto_brake_msgs.msg import SimulatorStatus  # noqa: E402
-from moto_brake_eval.launch import ros_arguments  # noqa: E402
+from moto_brake_eval.launch import realtime_parameters, ros_arguments  # noqa: E402
 from moto_brake_eval.nodes.graph import compose  # noqa: E402
 from moto_brake_eval.processes import ProcessGroup  # noqa: E402
 from moto_brake_sim.nodes import runner, scheduling  # noqa: E402
@@ -98,22 +100,24 @@ def _cpu_seconds(pid: int) -> float:
 
 
 def across_processes(scenario: str, controller: str, mode: str = "lockstep",
-                     realtime_priority: int = 0) -> dict:
-    """The three executables as processes; the bench only watches the status."""
+                     realtime: dict | None = None) -> dict:
+    """The three executables as processes with the ``realtime`` set-up
+    (:func:`moto_brake_eval.launch.realtime_parameters`); the bench only watches the
+    status."""
+    realtime = realtime or realtime_parameters()
     group = ProcessGroup()
     for wheel in ("front", "rear"):
         group.start_node(f"controller_{wheel}", "moto_brake_control", "slip_controller",
                          ros_arguments("/moto", f"slip_controller_{wheel}", {
                              "wheel": wheel, "config": controller,
                              "use_sim_time": mode == "lockstep",
-                             "realtime_priority": realtime_priority}))
+                             **realtime["slip_controller"]}))
     # the run starts on our ~/start call, once we hear the status: a fast run must not be
     # over before the bench has seen it begin
     group.start_node("simulator", "moto_brake_sim", "simulator",
                      ros_arguments("/moto", "simulator", {"scenario": scenario, "mode": mode,
                                                           "autostart": False,
-                                                          "realtime_priority":
-                                                              realtime_priority}))
+                                                          **realtime["simulator"]}))
     context = _context()
     node = Node("ros_speed_bench", context=context)
     statuses = []
@@ -222,11 +226,15 @@ def main() -> int:
     parser.add_argument("--controller", default="fs_sosm")
     parser.add_argument("--priority", type=int, default=10,
                         help="realtime_priority of the *_fifo runs (0: skip them)")
+    parser.add_argument("--dma-latency", type=int, default=0,
+                        help="cpu_dma_latency [us] of the *_rt runs (-1: skip them)")
     parser.add_argument("--repeat", type=int, default=3,
                         help="runs of each three-process case (figures: their medians)")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
     refusal = scheduling.fifo_refusal(args.priority) if args.priority else "skipped (--priority 0)"
+    dma_refusal = scheduling.dma_latency_refusal() if args.dma_latency >= 0 \
+        else "skipped (--dma-latency -1)"
     lockstep, realtime = (args.scenario, args.controller), \
         (args.realtime_scenario, args.controller, "realtime")
     report = {
@@ -238,13 +246,18 @@ def main() -> int:
         "realtime_1khz_three_processes": repeated(lambda: across_processes(*realtime),
                                                   args.repeat),
     }
-    if refusal is None:
-        report["lockstep_three_processes_fifo"] = repeated(
-            lambda: across_processes(*lockstep, realtime_priority=args.priority), args.repeat)
-        report["realtime_1khz_three_processes_fifo"] = repeated(
-            lambda: across_processes(*realtime, args.priority), args.repeat)
-    else:
-        report["fifo"] = refusal
+    variants = {"fifo": (refusal, realtime_parameters(args.priority)),
+                "rt": (refusal or dma_refusal,
+                       realtime_parameters(args.priority, args.dma_latency))}
+    for suffix, (why_not, setup) in variants.items():
+        if why_not is not None:
+            report[suffix] = why_not
+            continue
+        report[f"setup_{suffix}"] = setup
+        report[f"lockstep_three_processes_{suffix}"] = repeated(
+            lambda: across_processes(*lockstep, realtime=setup), args.repeat)
+        report[f"realtime_1khz_three_processes_{suffix}"] = repeated(
+            lambda: across_processes(*realtime, realtime=setup), args.repeat)
     report["targets"] = TARGETS
     report["meets_target"] = verdicts(report)
     emit(report, args.json)

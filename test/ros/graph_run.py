@@ -7,6 +7,7 @@ nodes in one EventsExecutor (the ``graph`` executable's composition).
 from __future__ import annotations
 
 import copy
+import gc
 
 from std_msgs.msg import String
 
@@ -117,9 +118,10 @@ class Collector:
 
 
 def run_composed(context, scenario: str, controller: str, mode: str = "lockstep",
-                 timeout: float = 300.0):
+                 timeout: float = 300.0, simulator_overrides=()):
     """Compose the graph in one process (the ``graph`` executable's nodes), run the scenario
-    to its end with a probe collecting every sample; returns (simulator, collector, wall s)."""
+    to its end with a probe collecting every sample; returns (simulator, collector, wall s).
+    ``simulator_overrides``: more simulator parameters (rclpy Parameters)."""
     import time
 
     from rclpy.experimental import EventsExecutor
@@ -129,7 +131,8 @@ def run_composed(context, scenario: str, controller: str, mode: str = "lockstep"
     from moto_brake_eval.nodes.graph import compose
 
     nodes = compose(context, scenario, controller, mode=mode,
-                    simulator_overrides=[Parameter("autostart", value=False)])
+                    simulator_overrides=[Parameter("autostart", value=False),
+                                         *simulator_overrides])
     sim = nodes[0]
     probe = Node(f"{mode}_probe", context=context)
     collector = Collector(probe, intra=sim.intra)
@@ -139,6 +142,10 @@ def run_composed(context, scenario: str, controller: str, mode: str = "lockstep"
     try:
         spin_until(executor, lambda: collector.matched() and sim.graph_ready(), 20,
                    "the graph to be matched", nodes=nodes)
+        # as the executables do (runner.run_nodes): a full collection of the test session's
+        # garbage mid-run stalls a realtime loop for tens of milliseconds
+        gc.collect()
+        gc.freeze()
         sim.start()
         wall0 = time.monotonic()
         spin_until(executor, collector.finished, timeout, "the run to finish", nodes=nodes)
@@ -146,6 +153,7 @@ def run_composed(context, scenario: str, controller: str, mode: str = "lockstep"
         spin_until(executor, collector.complete, 10, "the last samples", nodes=nodes)
         return sim, collector, wall
     finally:
+        gc.unfreeze()
         executor.shutdown(timeout_sec=1.0)
         for n in (*nodes, probe):
             n.destroy_node()

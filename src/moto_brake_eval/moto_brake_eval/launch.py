@@ -46,6 +46,16 @@ def ros_arguments(namespace: str, node_name: str, params: dict) -> list[str]:
     return args
 
 
+def realtime_parameters(realtime_priority: int = 0, cpu_dma_latency: int = -1) -> dict:
+    """The real-time set-up of one run (:mod:`moto_brake_sim.nodes.scheduling`): node name
+    -> parameters. Every process gets the priority; the latency request, system-wide, goes
+    to the simulator alone, which knows when its samples are in flight (a controller would
+    hold it through the idle rest of each realtime period too)."""
+    priority = {"realtime_priority": realtime_priority}
+    return {"simulator": {**priority, "cpu_dma_latency": cpu_dma_latency},
+            "slip_controller": priority}
+
+
 def recorder_arguments(bag: Path, namespace: str, realtime_priority: int = 0) -> list[str]:
     """Arguments of the ``recorder`` executable for one run's bag."""
     return ["--output", str(bag), "--ros-args", "-r", f"__ns:={namespace}",
@@ -55,11 +65,14 @@ def recorder_arguments(bag: Path, namespace: str, realtime_priority: int = 0) ->
 def launch(scenario: str, controller: str, mode: str = "lockstep", record: Path | None = None,
            namespace: str = "/moto", timeout: float = 600.0, log_dir: Path | None = None,
            progress: Callable[[str], None] | None = print,
-           discovery_timeout: float = 60.0, realtime_priority: int = 0) -> LaunchResult:
+           discovery_timeout: float = 60.0, realtime_priority: int = 0,
+           cpu_dma_latency: int = -1) -> LaunchResult:
     """Run ``scenario`` with ``controller`` on both wheels; record to ``record`` if given.
-    ``realtime_priority`` (1..99) runs every process under SCHED_FIFO
-    (:mod:`moto_brake_sim.nodes.scheduling`): a recorder left to the normal scheduler
-    beside it was starved (measured: it kept 35-55 % of the samples)."""
+    ``realtime_priority`` (1..99) runs every process under SCHED_FIFO, the recorder's too:
+    one left to the normal scheduler beside FIFO nodes was starved (measured: it kept
+    35-55 % of the samples); ``cpu_dma_latency`` (µs, 0: polling cores) is the simulator's
+    PM QoS request while its samples are in flight (:func:`realtime_parameters`)."""
+    realtime = realtime_parameters(realtime_priority, cpu_dma_latency)
     import rclpy
     from rclpy.context import Context
     from rclpy.experimental import EventsExecutor
@@ -94,13 +107,13 @@ def launch(scenario: str, controller: str, mode: str = "lockstep", record: Path 
                              ros_arguments(namespace, f"slip_controller_{wheel}", {
                                  "wheel": wheel, "config": controller,
                                  "use_sim_time": lockstep,
-                                 "realtime_priority": realtime_priority}))
+                                 **realtime["slip_controller"]}))
         sim = group.start_node("simulator", "moto_brake_sim", "simulator",
                                ros_arguments(namespace, "simulator", {
                                    "scenario": scenario, "mode": mode, "autostart": False,
                                    "exit_on_finish": True,
                                    "extra_subscribers": 1 if record is not None else 0,
-                                   "realtime_priority": realtime_priority}))
+                                   **realtime["simulator"]}))
 
         def spin_until(predicate, limit, what):
             deadline = time.monotonic() + limit

@@ -16,8 +16,8 @@ parameters to it.
 Parameters: ``wheel`` (front|rear), ``config`` (a controller YAML by name or path whose
 values become the defaults), every entry of :data:`moto_brake_control.config.PARAMETERS`
 (``controller``, ``front.V``, ...), ``wheel_radius`` (0: from the vehicle file),
-``sync_setpoint``, ``default_setpoint``, ``stale_timeout``, ``realtime_priority``
-(:mod:`moto_brake_sim.nodes.scheduling`). Gains that break (4)/(17)/(19)
+``sync_setpoint``, ``default_setpoint``, ``stale_timeout``, ``realtime_priority`` and
+``cpu_dma_latency`` (:mod:`moto_brake_sim.nodes.scheduling`). Gains that break (4)/(17)/(19)
 are refused at start-up (exit status 2) and at ``set_parameters`` (the reason says which
 inequality).
 
@@ -116,7 +116,7 @@ class SlipControllerNode(Node):
                 "age [s] of the last complete sample that trips the watchdog", 1e-3, 10.0)
         ).value
 
-        self.realtime_priority = scheduling.declare(self)
+        self.realtime = scheduling.declare(self)
 
         self.config = self._config_from_parameters({})
         reasons = validate_controller_config(self.config)

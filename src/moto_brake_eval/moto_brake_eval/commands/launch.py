@@ -26,6 +26,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--realtime-priority", type=int, default=0, metavar="N",
                         help="run the simulator and controllers under SCHED_FIFO priority N "
                              "(1-99; needs CAP_SYS_NICE or ulimit -r >= N); 0: normal")
+    parser.add_argument("--cpu-dma-latency", type=int, default=-1, metavar="US",
+                        help="hold the CPUs' idle-state exit latency at most US microseconds "
+                             "while the run lasts (PM QoS, /dev/cpu_dma_latency; needs root); "
+                             "0: cores poll instead of halting; -1: the system's")
     parser.set_defaults(func=run)
 
 
@@ -36,14 +40,19 @@ def run(args: argparse.Namespace) -> int:
         print(f"moto-brake launch: --record {args.record} exists; choose a new directory",
               file=sys.stderr)
         return 2
-    from moto_brake_sim.nodes.scheduling import MAX_PRIORITY
+    from moto_brake_sim.nodes.scheduling import MAX_DMA_LATENCY_US, MAX_PRIORITY
 
     if not 0 <= args.realtime_priority <= MAX_PRIORITY:
         print(f"moto-brake launch: --realtime-priority {args.realtime_priority} must be in "
               f"0..{MAX_PRIORITY}", file=sys.stderr)
         return 2
+    if not -1 <= args.cpu_dma_latency <= MAX_DMA_LATENCY_US:
+        print(f"moto-brake launch: --cpu-dma-latency {args.cpu_dma_latency} must be in "
+              f"-1..{MAX_DMA_LATENCY_US}", file=sys.stderr)
+        return 2
     result = launch(args.scenario, args.controller, args.mode, args.record, args.namespace,
-                    args.timeout, args.logs, realtime_priority=args.realtime_priority)
+                    args.timeout, args.logs, realtime_priority=args.realtime_priority,
+                    cpu_dma_latency=args.cpu_dma_latency)
     if result.exit_code:
         for name, text in result.logs.items():
             if text and result.return_codes.get(name):

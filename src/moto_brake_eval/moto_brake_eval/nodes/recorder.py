@@ -18,7 +18,9 @@ clock, driven by ``/clock``, so the bag's time axis is simulation time (0 until 
 ``/clock`` arrives).
 
 Every option is also a ROS parameter of the same name (``output``, ``topics``, ``regex``,
-``namespace``, ``all``, ``split_duration``, ``max_file_size``, ``flush_interval``);
+``namespace``, ``all``, ``split_duration``, ``max_file_size``, ``flush_interval``), and
+``realtime_priority`` / ``cpu_dma_latency`` as on the graph's nodes
+(:mod:`moto_brake_sim.nodes.scheduling`);
 ``--ros-args -p`` values win over the command line defaults.
 
 SIGINT/SIGTERM: the queued messages are drained, the last file closed, ``metadata.yaml``
@@ -229,9 +231,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             declared = _declare(node, options)
             # beside a graph under SCHED_FIFO a recorder under the normal scheduler starves
-            priority = scheduling.declare(node)
-            if priority:
-                scheduling.use_fifo(priority)
+            scheduling.apply(scheduling.declare(node))
         except (ValueError, PermissionError) as exc:
             print(f"recorder: {exc}", file=sys.stderr)
             return 2

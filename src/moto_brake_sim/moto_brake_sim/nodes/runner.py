@@ -97,7 +97,8 @@ def run_nodes(factory: Callable, argv: list[str] | None = None,
     A node may have ``exit_request`` set to the loop's :class:`ExitRequest` (done here for
     every node with an ``exit_request`` attribute of None). Errors of the given types
     while building the nodes are start-up refusals: one line on stderr, exit status 2; so
-    is a ``realtime_priority`` (:mod:`.scheduling`) the system does not grant.
+    is a ``realtime_priority`` or ``cpu_dma_latency`` (:mod:`.scheduling`) the system does
+    not grant.
     """
     ros_env.prepare()
     import rclpy
@@ -117,9 +118,8 @@ def run_nodes(factory: Callable, argv: list[str] | None = None,
     try:
         try:
             nodes = list(factory(context))
-            priority = scheduling.requested_priority(nodes)
-            if priority:
-                scheduling.use_fifo(priority)
+            scheduling.apply(scheduling.requested(
+                getattr(n, "realtime", scheduling.RealtimeSetup()) for n in nodes))
         except (*errors, PermissionError) as exc:
             print(f"{prog}: {exc}", file=sys.stderr)
             return 2

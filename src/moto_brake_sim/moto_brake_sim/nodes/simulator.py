@@ -99,7 +99,12 @@ class SimulatorNode(Node):
         self.clock_period = p("clock_period", 0.01, "sim-time seconds between /clock "
                               "messages (0: every sample); keep it below the controllers' "
                               "stale_timeout")
-        self.realtime_priority = scheduling.declare(self)
+        setup = scheduling.declare(self)
+        # the process gets the priority; the latency request is the node's own, on only while
+        # samples are in flight (scheduling's docstring says why)
+        self.realtime = scheduling.RealtimeSetup(priority=setup.priority)
+        self.cpu_latency = scheduling.LatencyRequest(setup.cpu_dma_latency) \
+            if setup.cpu_dma_latency >= 0 else None
         for name, value in (("answer_timeout", self.answer_timeout),
                             ("clock_period", self.clock_period),
                             ("max_misses", self.max_misses),
@@ -197,6 +202,7 @@ class SimulatorNode(Node):
         return response
 
     def _on_reset(self, request, response):
+        self._in_flight(False)
         self._reset_run()
         response.success, response.message = True, "reset: waiting for ~/start or autostart"
         return response
@@ -208,6 +214,7 @@ class SimulatorNode(Node):
         self.state = SimulatorStatus.STATE_RUNNING
         self._started_wall = time.monotonic()
         self.get_logger().info("run started")
+        self._in_flight(any(self._expected))
         self._publish_sample()
         # the wall-clock origin is sample 0 on the wire: the first publish to a new reader
         # sets up its transport (measured here: up to 4 ms, i.e. four realtime ticks missed
@@ -335,6 +342,9 @@ class SimulatorNode(Node):
             sent = self._sent_at.get(sample)
             if sent is not None:
                 self.latency.add(time.monotonic() - sent)
+            if self.cpu_latency is not None and all(
+                    self.last_command_sample[i] >= k for i in range(2) if self._expected[i]):
+                self.cpu_latency.release()
             return
         if sample != k or self.answered[wheel]:
             return  # an answer to an earlier sample that timed out: already handled
@@ -411,13 +421,24 @@ class SimulatorNode(Node):
         for _ in range(behind):
             if not self._advance():
                 return
+        self._in_flight(any(self._expected))
         self._publish_sample()
 
     # ------------------------------------------------------------------ status
     def _state_name(self) -> str:
         return ("waiting", "running", "finished", "failed")[self.state]
 
+    def _in_flight(self, on: bool) -> None:
+        """The ``cpu_dma_latency`` request on while a sample awaits its answers."""
+        if self.cpu_latency is not None:
+            self.cpu_latency.request() if on else self.cpu_latency.release()
+
+    def close(self) -> None:
+        if self.cpu_latency is not None:
+            self.cpu_latency.close()
+
     def _finish(self, state: int, message: str) -> None:
+        self._in_flight(False)
         self.state = state
         self.message = message
         # the state after the last command (stop distance and time are read from it)
