@@ -11,8 +11,8 @@ The three-process runs go three times where the system allows it: with the norma
 scheduler; with ``realtime_priority`` (``--priority``, default 10) on every node
 (``*_fifo``); and with that and the simulator's ``cpu_dma_latency`` (``--dma-latency``,
 default 0: cores poll instead of halting while a sample is in flight; ``*_rt``).
-Where the system refuses one, the report says why instead. Each three-process case runs
-``--repeat`` times (default 3): its figures are the medians, each run is under ``runs``
+Where the system refuses one, the report says why instead. Each case runs ``--repeat``
+times (default 5): its figures are the medians, each run is under ``runs``
 with the hypervisor's steal time during it (``steal_ms``: on this VM the slow runs are the
 ones whose vCPUs were preempted). ``meets_target`` compares the medians with the targets.
 """
@@ -228,8 +228,8 @@ def main() -> int:
                         help="realtime_priority of the *_fifo runs (0: skip them)")
     parser.add_argument("--dma-latency", type=int, default=0,
                         help="cpu_dma_latency [us] of the *_rt runs (-1: skip them)")
-    parser.add_argument("--repeat", type=int, default=3,
-                        help="runs of each three-process case (figures: their medians)")
+    parser.add_argument("--repeat", type=int, default=5,
+                        help="runs of each case (figures: their medians)")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
     refusal = scheduling.fifo_refusal(args.priority) if args.priority else "skipped (--priority 0)"
@@ -239,10 +239,11 @@ def main() -> int:
         (args.realtime_scenario, args.controller, "realtime")
     report = {
         "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0]},
-        "lockstep_one_process": in_process(*lockstep, "lockstep"),
+        "lockstep_one_process": repeated(lambda: in_process(*lockstep, "lockstep"),
+                                         args.repeat),
         "lockstep_three_processes": repeated(lambda: across_processes(*lockstep),
                                              args.repeat),
-        "realtime_1khz_one_process": in_process(*realtime),
+        "realtime_1khz_one_process": repeated(lambda: in_process(*realtime), args.repeat),
         "realtime_1khz_three_processes": repeated(lambda: across_processes(*realtime),
                                                   args.repeat),
     }

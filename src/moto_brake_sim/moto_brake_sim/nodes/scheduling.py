@@ -10,9 +10,9 @@ vCPU the hypervisor has to resume. SCHED_FIFO answers the first, a ``cpu_dma_lat
 the second: the cores poll instead of halting, as cyclictest and rtla's ``--dma-latency``
 do while they measure (kernel: Documentation/power/pm_qos_interface.rst; Red Hat, "Optimizing
 RHEL for Real Time", Controlling power management transitions). Measured here (2 cores,
-``bench/ros_speed.py``) on the three-process graph: SCHED_FIFO priority 10 alone took the
-lockstep median from 1.7x to 2.2x real time and the realtime command latency p99 from
-1.8 ms to 0.72 ms; with ``cpu_dma_latency`` 0 as well, see the README's benchmark table.
+``bench/ros_speed.py``, medians of 22 runs) on the three-process graph: SCHED_FIFO priority
+10 took the lockstep run from 1.9x to 2.4x real time and the realtime command latency p99
+from 1.4 ms to 0.59 ms; the simulator's ``cpu_dma_latency`` 0 as well, to 3.3x and 0.48 ms.
 A controller or recorder holds its ``cpu_dma_latency`` request for as long as it runs; the
 simulator only while its samples are in flight (:class:`LatencyRequest` turned on and off):
 a lockstep run's whole length, and in realtime from each tick until every expected

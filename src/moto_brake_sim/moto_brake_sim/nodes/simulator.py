@@ -21,6 +21,10 @@ Modes
   command of each wheel; tick lateness, command latency and missed ticks are measured and
   published in ``status``.
 
+``realtime_priority`` and ``cpu_dma_latency`` (:mod:`.scheduling`): the process's threads
+under SCHED_FIFO; a PM QoS request on while samples are in flight (the whole run in
+lockstep; in realtime from each tick until every expected controller answered it).
+
 The model, sensors and scenario are :class:`moto_brake_sim.simulation.Simulation`; this node
 only moves its samples and commands through ROS.
 """
