@@ -36,7 +36,7 @@ DMA_LATENCY_PARAMETER = "cpu_dma_latency"
 DMA_LATENCY_DEVICE = "/dev/cpu_dma_latency"
 # the kernel's own default request is 2000 s (PM_QOS_CPU_LATENCY_DEFAULT_VALUE)
 MAX_DMA_LATENCY_US = 2_000_000_000
-# the process's PM QoS request lasts as long as this file stays open
+# the process's held LatencyRequests: each lasts as long as its file stays open
 _held_requests: list = []
 
 
@@ -68,9 +68,10 @@ def declare(node) -> RealtimeSetup:
                           "process (1-99; needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least "
                           "this); 0: the normal scheduler", 0, MAX_PRIORITY),
         cpu_dma_latency=declared(DMA_LATENCY_PARAMETER, -1, "longest idle-state exit "
-                                 "latency [us] the CPUs may have while this process runs "
-                                 f"(a PM QoS request through {DMA_LATENCY_DEVICE}; needs "
-                                 "root); 0: cores poll instead of halting; -1: the system's",
+                                 "latency [us] the CPUs may have while this node runs (the "
+                                 "simulator: while its samples are in flight); a PM QoS "
+                                 f"request through {DMA_LATENCY_DEVICE}, needs root; 0: "
+                                 "cores poll instead of halting; -1: the system's",
                                  -1, MAX_DMA_LATENCY_US))
 
 
@@ -184,12 +185,11 @@ def hold_cpu_dma_latency(microseconds: int, device: str | None = None) -> Latenc
 
 def dma_latency_refusal(device: str | None = None) -> str | None:
     """Why this process may not make a ``cpu_dma_latency`` request; None when it may."""
-    device = device or DMA_LATENCY_DEVICE
     try:
-        with _open_request(device):
-            return None
-    except OSError as exc:
-        return f"{device}: {exc.strerror}"
+        LatencyRequest(0, device).close()
+        return None
+    except PermissionError as exc:
+        return str(exc)
 
 
 def _open_request(device: str):
