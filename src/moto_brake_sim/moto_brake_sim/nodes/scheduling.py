@@ -17,7 +17,7 @@ A controller or recorder holds its ``cpu_dma_latency`` request for as long as it
 simulator only while its samples are in flight (:class:`LatencyRequest` turned on and off):
 a lockstep run's whole length, and in realtime from each tick until every expected
 controller answered it. Cores polling through the idle rest of each realtime period made
-this VM's host take the busy vCPUs away (0.3-0.9 % missed ticks against ~0.05 %).
+this VM's host take the busy vCPUs away (0.3-0.9 % missed ticks against ~0.04 %).
 ``chrt -f 10 <executable>`` does the first from outside; the parameters keep both in the
 node's configuration. A FIFO thread that never blocked would starve the core, but every
 thread of ours blocks each sample and the kernel keeps 5 % of each second for the others

@@ -218,7 +218,7 @@ class SimulatorNode(Node):
         self.state = SimulatorStatus.STATE_RUNNING
         self._started_wall = time.monotonic()
         self.get_logger().info("run started")
-        self._in_flight(any(self._expected))
+        self._in_flight(True)
         self._publish_sample()
         # the wall-clock origin is sample 0 on the wire: the first publish to a new reader
         # sets up its transport (measured here: up to 4 ms, i.e. four realtime ticks missed
@@ -348,7 +348,7 @@ class SimulatorNode(Node):
                 self.latency.add(time.monotonic() - sent)
             if self.cpu_latency is not None and all(
                     self.last_command_sample[i] >= k for i in range(2) if self._expected[i]):
-                self.cpu_latency.release()
+                self._in_flight(False)
             return
         if sample != k or self.answered[wheel]:
             return  # an answer to an earlier sample that timed out: already handled
@@ -425,7 +425,7 @@ class SimulatorNode(Node):
         for _ in range(behind):
             if not self._advance():
                 return
-        self._in_flight(any(self._expected))
+        self._in_flight(True)
         self._publish_sample()
 
     # ------------------------------------------------------------------ status
@@ -433,9 +433,14 @@ class SimulatorNode(Node):
         return ("waiting", "running", "finished", "failed")[self.state]
 
     def _in_flight(self, on: bool) -> None:
-        """The ``cpu_dma_latency`` request on while a sample awaits its answers."""
-        if self.cpu_latency is not None:
-            self.cpu_latency.request() if on else self.cpu_latency.release()
+        """The ``cpu_dma_latency`` request on while a sample awaits its answers (none do
+        in an open-loop run)."""
+        if self.cpu_latency is None:
+            return
+        if on and any(self._expected):
+            self.cpu_latency.request()
+        else:
+            self.cpu_latency.release()
 
     def close(self) -> None:
         if self.cpu_latency is not None:
