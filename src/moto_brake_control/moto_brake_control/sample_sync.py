@@ -30,7 +30,9 @@ after the other topics' live samples, so a topic's *first* message behind the la
 answered sample is a late one, never a new run. (A topic the controller
 does not wait for, the vehicle speed with ``speed_source: estimated``, comes that late
 under load; taken as a new run it reset the law mid-run and dropped its set-point span, so
-the controller answered nothing more.)
+the controller answered nothing more. So does the simulator's first set-point span when a
+person's set-point answered the samples before it: that span still holds for the samples
+it covers after the last answered one.)
 
 Hostile or broken input is counted in ``rejected`` and never stops the controller:
 - a sample index above :data:`MAX_SAMPLE` (no run has that many samples) is dropped;
@@ -191,8 +193,10 @@ class SampleAssembler:
             min(last_sample, MAX_SAMPLE)
         if sample == 0 or last <= self.last_answered:
             # a span from sample 0 is the simulator's first of a run, whatever its last one
-            # was (a constant set-point: the same span again)
-            if not self._restart_if_new_run(sample, "setpoint", opens_run=True) or \
+            # was (a constant set-point: the same span again); the first span of this run
+            # to arrive is a late one, and still holds for the samples after the answered
+            opens_run = sample == 0 and "setpoint" in self._latest
+            if not self._restart_if_new_run(sample, "setpoint", opens_run=opens_run) and \
                     last <= self.last_answered:
                 return None  # covers only samples already answered
         else:

@@ -167,3 +167,22 @@ def test_a_topic_s_first_message_behind_the_run_is_late_not_a_new_run():
     # that topic going back to 0 is a new run
     sync.vehicle(0, 27.0, True)
     assert restarts == [1] and sync.last_answered == -1
+
+
+def test_the_simulator_s_first_span_late_behind_a_person_s_setpoint_is_not_a_new_run():
+    """A realtime run with a person's set-point: the controller's reader of the simulator's
+    set-point matched late, so the run's first span (from sample 0) comes after samples the
+    person's set-point answered. It is late, and holds for the samples after them."""
+    restarts = []
+    sync = SampleAssembler(sync_setpoint=True, on_restart=lambda: restarts.append(1))
+    sync.setpoint(0, 0.12, last_sample=0)                     # the person's, from now on
+    for k in range(50):
+        sync.vehicle(k, 20.0, True)
+        assert sync.wheel(k, 0, 60.0, True).slip_setpoint == 0.12
+    assert sync.setpoint(0, 0.05, last_sample=1000) is None   # the simulator's, late
+    assert restarts == [] and sync.last_answered == 49
+    sync.vehicle(50, 20.0, True)
+    assert sync.wheel(50, 0, 60.0, True).slip_setpoint == 0.05   # newer than the person's
+    # the simulator reset: its next span from sample 0 does open a new run
+    sync.setpoint(0, 0.05, last_sample=1000)
+    assert restarts == [1]

@@ -17,7 +17,7 @@ from moto_brake_msgs.msg import SimulatorStatus, SlipControllerState, VehicleSta
 from moto_brake_eval.records import by_sample, record_from_messages
 from moto_brake_ros.testing import spin_until
 from moto_brake_ros.intra import make_subscription
-from moto_brake_ros.qos import control_qos, state_qos, status_qos
+from moto_brake_ros.qos import control_qos, controller_output_qos, status_qos
 
 DONE = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
 
@@ -79,7 +79,7 @@ class Collector:
             # the controller states with the controllers' durability: a state writer that
             # matches us only after the run began still sends its first samples
             qos.depth = PROBE_DEPTH
-            latched = state_qos()
+            latched = controller_output_qos()
             latched.depth = PROBE_DEPTH
             self.truth, self.front, self.rear = (Taken(t) for t, _ in topics)
             self.subs = [node.create_subscription(msg_type, topic, store.append, q, raw=True)

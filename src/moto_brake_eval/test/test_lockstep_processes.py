@@ -58,9 +58,10 @@ def request_start(executor, node):
 
 # The probe starts the run once it has the controllers' latched configurations; its state
 # readers may still be unmatched on the controllers' side then (DDS matches the two
-# directions independently). The states are TRANSIENT_LOCAL (moto_brake_ros.qos.state_qos),
-# so such a writer sends the first samples when the match completes: the probe has every
-# sample, and a failure names the samples it missed after asserting the run had none.
+# directions independently). The states are TRANSIENT_LOCAL
+# (moto_brake_ros.qos.controller_output_qos), so such a writer sends the first samples
+# when the match completes: the probe has every sample, and a failure names the samples it
+# missed after asserting the run had none.
 @pytest.mark.parametrize("controller", ["sosm", "fs_sosm"])
 def test_separate_processes_reproduce_offline(rclpy_context, processes, controller):
     with probed_run(rclpy_context, processes, controller) as (executor, _node, collector):

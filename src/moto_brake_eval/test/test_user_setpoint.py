@@ -13,7 +13,7 @@ from std_srvs.srv import Trigger
 
 from moto_brake_eval.launch import controller_parameters, ros_arguments
 from moto_brake_msgs.msg import SimulatorStatus, SlipControllerState
-from moto_brake_ros.qos import observer_qos, state_qos, status_qos
+from moto_brake_ros.qos import controller_output_qos, observer_qos, status_qos
 from moto_brake_ros.testing import spin_until
 
 USER_SLIP = 0.123  # none of reference_steps' set-points (0.05, 0.10)
@@ -38,7 +38,7 @@ def test_a_setpoint_published_at_20_hz_during_a_run_takes_effect(rclpy_context, 
     executor = EventsExecutor(context=rclpy_context)
     executor.add_node(node)
     states, status = [], []
-    depth = state_qos()
+    depth = controller_output_qos()
     sub = node.create_subscription(SlipControllerState, "/moto/controller_state/front",
                                    states.append, depth)
     node.create_subscription(SimulatorStatus, "/moto/status", status.append, status_qos())

@@ -25,15 +25,17 @@ def observer_qos():
     return control_qos()
 
 
-def state_qos():
-    """Controller state: as :func:`observer_qos`, TRANSIENT_LOCAL.
+def controller_output_qos():
+    """What a controller publishes per sample (``brake_torque``, ``controller_state``): as
+    :func:`observer_qos`, TRANSIENT_LOCAL.
 
-    The controllers publish their state for every sample, readers or not. A reader that is
-    matched on its side when the run starts may not be matched yet on the controller's
-    side (DDS matches the two directions independently): a VOLATILE writer never sends it
-    the samples of that moment, a TRANSIENT_LOCAL one sends them (its last
+    A reader that is matched on its side when the run starts may not be matched yet on the
+    controller's side (DDS matches the two directions independently): a VOLATILE writer
+    never sends it the samples of that moment, a TRANSIENT_LOCAL one sends them (its last
     ``CONTROL_DEPTH``) when the match completes, so an observer (a recorder, a test probe)
-    that was there before the run gets all of it."""
+    that was there before the run gets all of it. (A recorder of a lockstep run on a busy
+    core lost the first 367 of 3605 commands to a volatile ``brake_torque`` writer.) The
+    simulator's own VOLATILE reader of the commands gets no history: only live samples."""
     from rclpy.qos import DurabilityPolicy
 
     qos = observer_qos()

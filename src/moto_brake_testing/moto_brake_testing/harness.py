@@ -200,7 +200,8 @@ class _Observer:
 
         from moto_brake_msgs.msg import (BrakeTorqueCommand, SimulatorStatus,
                                          SlipControllerState, VehicleState)
-        from moto_brake_ros.qos import control_qos, observer_qos, state_qos, status_qos
+        from moto_brake_ros.qos import (control_qos, controller_output_qos, observer_qos,
+                                        status_qos)
 
         self.node = Node("moto_brake_testing_observer", context=context)
         self.wheels = tuple(wheels)
@@ -208,14 +209,15 @@ class _Observer:
         self.truth = _Taken(VehicleState)
         self.commands = {w: _Taken(BrakeTorqueCommand) for w in wheels}
         self.states = {w: _Taken(SlipControllerState) for w in wheels}
-        deep = control_qos()
         ns, sub = namespace, self.node.create_subscription
         self.truth_sub = sub(VehicleState, f"{ns}/vehicle_state", self.truth.raw.append,
                              observer_qos(), raw=True)
+        latched = controller_output_qos()
         self.command_subs = [sub(BrakeTorqueCommand, f"{ns}/brake_torque/{w}",
-                                 self.commands[w].raw.append, deep, raw=True) for w in wheels]
+                                 self.commands[w].raw.append, latched, raw=True)
+                             for w in wheels]
         self.state_subs = {w: sub(SlipControllerState, f"{ns}/controller_state/{w}",
-                                  self.states[w].raw.append, state_qos(), raw=True)
+                                  self.states[w].raw.append, latched, raw=True)
                            for w in wheels}
         self.status_sub = sub(SimulatorStatus, f"{ns}/status", self.status.append, status_qos())
         # counted by the simulator as an observer of /clock (extra_subscribers)

@@ -86,7 +86,7 @@ from moto_brake_ros import imu, scheduling
 from moto_brake_ros.frames import wheel_frame
 from moto_brake_ros.parameters import accept_integers, declare, descriptor, make_descriptor
 from moto_brake_ros.intra import IntraProcess, Refusals, make_publisher, make_subscription
-from moto_brake_ros.qos import control_qos, state_qos, status_qos
+from moto_brake_ros.qos import control_qos, controller_output_qos, status_qos
 from moto_brake_ros.runner import StartupError, run_nodes
 from moto_brake_ros.wire import HEADER_FIELDS, WHEELS, FlatCodec
 
@@ -185,13 +185,16 @@ class SlipControllerNode(Node):
         accept_integers(self)  # `ros2 param set ... V "[6000, 3430, 1000, 490]"`
 
         qos = control_qos()
+        # both TRANSIENT_LOCAL: an observer whose reader the controller matches only after
+        # the run started still gets the first samples (moto_brake_ros.qos)
         self.cmd_pub = make_publisher(self, intra, BrakeTorqueCommand,
-                                      f"brake_torque/{self.wheel}", qos,
+                                      f"brake_torque/{self.wheel}", controller_output_qos(),
                                       FlatCodec(BrakeTorqueCommand, COMMAND_FIELDS))
         # published for every sample, readers or not (cheap as raw CDR): a reader is served
         # from the moment DDS matches it, not from when this node hears of the match
         self.state_pub = make_publisher(self, intra, SlipControllerState,
-                                        f"controller_state/{self.wheel}", state_qos(),
+                                        f"controller_state/{self.wheel}",
+                                        controller_output_qos(),
                                         FlatCodec(SlipControllerState, STATE_FIELDS))
         # The effective configuration, latched: a bag of the run then holds what
         # `moto-brake replay-check` needs to rebuild this controller.
