@@ -63,9 +63,10 @@ def test_a_fuzzed_controller_keeps_answering(rclpy_context):
         assert undecodable > 300
         # every undecodable message is refused
         spin_until(driver.executor, lambda: ctrl._reject.count >= undecodable, 30, "the refusals")
-        # a new run from sample 0 (the fuzz's own sample-0 triples may answer first)
-        driver.k = 0
-        driver.send()
+        # The fuzz's only index a run can have is 0 (the others are above MAX_SAMPLE).
+        # Whether its sample-0 messages completed a sample depends on how DDS interleaved
+        # the three topics, so the good samples go on from 1: new either way.
+        driver.k = 1
         answers = [driver.send() for _ in range(20)]
         assert [a.sample for a in answers] == list(range(1, 21))
         assert all(math.isfinite(a.torque) and a.mode == BrakeTorqueCommand.MODE_ACTIVE for a in answers)

@@ -38,6 +38,13 @@ class LaunchResult:
     return_codes: dict[str, int] = field(default_factory=dict)
     logs: dict[str, str] = field(default_factory=dict)
 
+    def report(self, tail: int = 3000) -> str:
+        """The outcome in full, then the end of each process's log (for a failing check)."""
+        parts = [f"exit {self.exit_code}: {self.status_message}"]
+        parts += [f"--- {name} (exit {self.return_codes.get(name)}):\n{log[-tail:]}"
+                  for name, log in self.logs.items()]
+        return "\n".join(parts)
+
 
 def ros_arguments(namespace: str, node_name: str, params: dict) -> list[str]:
     args = ["--ros-args", "-r", f"__ns:={namespace}", "-r", f"__node:={node_name}"]

@@ -19,7 +19,7 @@ def recorded(tmp_path_factory):
     bag = tmp_path_factory.mktemp("runs") / "gs_sosm"
     result = launch("paper_steps", "gs_sosm", record=bag, progress=None,
                     log_dir=bag.parent / "logs")
-    assert result.exit_code == 0, (result.status_message, result.logs)
+    assert result.exit_code == 0, result.report()
     return bag
 
 

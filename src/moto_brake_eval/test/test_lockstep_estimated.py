@@ -79,7 +79,7 @@ def test_launched_abs_run_bag_carries_the_estimation(tmp_path, name, source):
     bag = tmp_path / "bag"
     result = launch(scenario, "abs", "lockstep", record=bag, timeout=300.0,
                     log_dir=tmp_path, progress=None)
-    assert result.exit_code == 0, (result.status_message, result.logs)
+    assert result.exit_code == 0, result.report()
     topics = {t.name: t.count for t in bag_info(bag).topics}
     assert topics["/moto/imu"] == 400
     runs, _ = evaluate_bags([bag])

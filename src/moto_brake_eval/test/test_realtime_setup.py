@@ -198,7 +198,7 @@ def test_a_launch_under_fifo_records_every_sample(tmp_path):
     result = launch("paper_steps", "fs_sosm", record=bag, progress=None,
                     log_dir=tmp_path / "logs", realtime_priority=10,
                     cpu_dma_latency=0 if _dma_latency_allowed() else -1)
-    assert result.exit_code == 0, (result.status_message, result.logs)
+    assert result.exit_code == 0, result.report()
     topics = ["/moto/wheel_speeds", "/moto/vehicle_speed", "/moto/brake_torque/front",
               "/moto/brake_torque/rear", "/moto/controller_state/front",
               "/moto/controller_state/rear", "/moto/vehicle_state"]

@@ -91,6 +91,11 @@ class CountedPublisher:
     def get_subscription_count(self) -> int:
         return self.readers
 
+    @property
+    def dds_readers(self) -> int:
+        """DDS readers matched on this writer's side."""
+        return self.readers
+
 
 class LocalPublisher:
     """Publishes to local callbacks (queued) and, when someone outside listens, to DDS."""
@@ -120,6 +125,11 @@ class LocalPublisher:
 
     def get_subscription_count(self) -> int:
         return len(self._local) + self._dds.readers
+
+    @property
+    def dds_readers(self) -> int:
+        """DDS readers matched on this writer's side (the local callbacks are not)."""
+        return self._dds.readers
 
     @property
     def matches(self) -> int:
@@ -165,6 +175,22 @@ def _decoding(decode: Callable, callback: Callable, on_reject) -> Callable[[byte
         callback(values)
 
     return take
+
+
+def readers_to_match(node, publisher) -> int:
+    """Readers of ``publisher``'s topic that the graph shows and that this VOLATILE writer
+    has not matched yet (those asking TRANSIENT_LOCAL never match it, and are not counted).
+
+    DDS matches the two directions of a pair independently, and the ROS graph learns of a
+    reader by its own path: a reader can be in the graph, matched on its side, and not yet
+    on the writer's, which then never sends it what it publishes in the meantime. A run
+    that starts only once this is 0 loses none of its first samples to such a reader (a
+    recorder's, on a loaded machine)."""
+    from rclpy.qos import DurabilityPolicy
+
+    shown = sum(1 for info in node.get_subscriptions_info_by_topic(publisher.topic_name)
+                if info.qos_profile.durability != DurabilityPolicy.TRANSIENT_LOCAL)
+    return max(0, shown - publisher.dds_readers)
 
 
 def make_publisher(node, intra: IntraProcess | None, msg_type, topic: str, qos, codec=None):

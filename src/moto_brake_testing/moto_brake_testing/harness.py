@@ -212,12 +212,13 @@ class _Observer:
         ns, sub = namespace, self.node.create_subscription
         self.truth_sub = sub(VehicleState, f"{ns}/vehicle_state", self.truth.raw.append,
                              observer_qos(), raw=True)
-        latched = controller_output_qos()
+        # VOLATILE: it matches any controller's writer (a person's may be VOLATILE)
         self.command_subs = [sub(BrakeTorqueCommand, f"{ns}/brake_torque/{w}",
-                                 self.commands[w].raw.append, latched, raw=True)
+                                 self.commands[w].raw.append, control_qos(), raw=True)
                              for w in wheels]
         self.state_subs = {w: sub(SlipControllerState, f"{ns}/controller_state/{w}",
-                                  self.states[w].raw.append, latched, raw=True)
+                                  self.states[w].raw.append, controller_output_qos(),
+                                  raw=True)
                            for w in wheels}
         self.status_sub = sub(SimulatorStatus, f"{ns}/status", self.status.append, status_qos())
         # counted by the simulator as an observer of /clock (extra_subscribers)

@@ -57,7 +57,7 @@ from moto_brake_ros import imu, scheduling
 from moto_brake_ros.frames import BASE_FRAME, wheel_frame
 from moto_brake_ros.parameters import declare, make_descriptor
 from moto_brake_ros.intra import (CountedPublisher, IntraProcess, Refusals, make_publisher,
-                                  make_subscription)
+                                  make_subscription, readers_to_match)
 from moto_brake_ros.qos import (CONTROL_DEPTH, control_qos, observer_qos, progress_qos,
                                 status_qos)
 from moto_brake_ros.runner import StartupError, run_nodes
@@ -289,6 +289,11 @@ class SimulatorNode(Node):
         for pub in observed:
             if pub.get_subscription_count() < self.extra_subscribers:
                 return f"{self.extra_subscribers} observer(s) (extra_subscribers)"
+        for pub in (self.wheel_pub, self.speed_pub, self.imu_pub, self.truth_pub,
+                    *self.setpoint_pubs) + ((self.clock_pub,) if self.publish_clock else ()):
+            missing = readers_to_match(self, pub)
+            if missing:
+                return f"{missing} reader(s) of {pub.topic_name} the graph shows to be matched"
         for i, expected in enumerate(self._expected):
             if expected and self.command_subs[i].get_publisher_count() < 1:
                 return f"a brake_torque/{WHEELS[i]} publisher"
