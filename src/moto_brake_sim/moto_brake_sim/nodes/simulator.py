@@ -60,16 +60,16 @@ from moto_brake_ros.intra import (CountedPublisher, IntraProcess, Refusals, make
                                   make_subscription)
 from moto_brake_ros.qos import (CONTROL_DEPTH, control_qos, observer_qos, progress_qos,
                                 status_qos)
-from moto_brake_ros.runner import StartupError, run_nodes
-from moto_brake_ros.wire import HEADER_FIELDS, SIMULATOR_STATES, WHEELS, FlatCodec
+from moto_brake_ros.runner import ExitRequest, StartupError, run_nodes
+from moto_brake_ros.wire import HEADER_FIELDS, WHEELS, FlatCodec
 from moto_brake_sim.nodes.messages import fill_truth, stamp, status_message
 from moto_brake_sim.pacing import (CommandTimeout, LockstepPacing, ObserverPacing,
                                    RealtimePacing, applied_torques, command_refusal)
+from moto_brake_sim.run_state import Ending, RunState
 from moto_brake_sim.setpoint_spans import SetpointSpans
 from moto_brake_sim.timing import RecentValues
 
 MODES = ("lockstep", "realtime")
-WAIT_NOTE_PERIOD = 5.0  # s between the notes of a requested start that still waits
 
 
 class SimulatorNode(Node):
@@ -180,13 +180,14 @@ class SimulatorNode(Node):
 
         self._expected = [w in self.controllers for w in WHEELS]
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.exit_request = None  # set by the runner
+        self.exit_request: ExitRequest | None = None  # set by the runner
         self._msgs = (VehicleState(),
                       [SlipSetpoint(wheel=i) for i in range(2)], ClockMsg())
         self._msgs[0].header.frame_id = BASE_FRAME
         for i, w in enumerate(WHEELS):
             self._msgs[1][i].header.frame_id = wheel_frame(w)
         self.spans = SetpointSpans()
+        self.run = RunState(self.autostart, self.exit_on_finish)
         self._reset_run()
         self.create_timer(0.1, self._publish_status, clock=self._steady)
         # latched from the start: a controller learns the pacing mode (its watchdog's rule)
@@ -210,14 +211,12 @@ class SimulatorNode(Node):
             integer=isinstance(default, int) and not isinstance(default, bool)))
 
     # ------------------------------------------------------------------ run control
-    def _reset_run(self) -> None:
+    def _reset_run(self) -> tuple[bool, str]:
         from moto_brake_sim.simulation import Simulation
 
         self.sim = Simulation(self.scenario, vehicle=self.vehicle, roads=self.roads)
         self.spans.reset(self.sim)
-        self.state = SimulatorStatus.STATE_WAITING
-        self.start_requested = self.autostart
-        self.message = ""
+        reply = self.run.reset()
         self.commands = [0.0, 0.0]
         self.answers = LockstepPacing((self._expected[0], self._expected[1]), self.answer_timeout,
                                       self.max_misses)
@@ -231,33 +230,25 @@ class SimulatorNode(Node):
         self._sent_at: dict[int, float] = {}
         self._started_wall: float | None = None
         self._published_at = 0.0
-        self._next_wait_note = 0.0  # first note one period after the start request
+        return reply
+
+    @property
+    def state(self) -> int:
+        """The run's ``SimulatorStatus.STATE_*`` code (:mod:`moto_brake_sim.run_state`)."""
+        return self.run.state
 
     def _on_start(self, request, response):
-        # idempotent while the run is on: a client whose first answer was lost may ask again
-        # (moto_brake_ros.services)
-        if self.state == SimulatorStatus.STATE_RUNNING:
-            response.success, response.message = True, "the run is already running"
-        elif self.state != SimulatorStatus.STATE_WAITING:
-            response.success = False
-            response.message = f"cannot start: the run is {self._state_name()}"
-        else:
-            self.start_requested = True
-            response.success = True
-            response.message = "starting as soon as the expected controllers are matched"
+        response.success, response.message = self.run.request_start()
         return response
 
     def _on_reset(self, request, response):
         self._in_flight(False)
-        self._reset_run()
-        response.success, response.message = True, "reset: waiting for ~/start or autostart"
+        response.success, response.message = self._reset_run()
         return response
 
     def start(self) -> None:
         """Begin the run now (the graph is assumed ready; see ``graph_ready``)."""
-        if self.state != SimulatorStatus.STATE_WAITING:
-            raise RuntimeError(f"cannot start: the run is {self._state_name()}")
-        self.state = SimulatorStatus.STATE_RUNNING
+        self.run.begin()
         self._started_wall = time.monotonic()
         self.get_logger().info("run started")
         self._in_flight(True)
@@ -354,16 +345,16 @@ class SimulatorNode(Node):
         try:
             self.sim.advance(*self._torques())
         except Exception as exc:  # the model refuses an invalid state: report, don't die
-            self._finish(SimulatorStatus.STATE_FAILED, f"model failed: {exc}")
+            self._finish(True, f"model failed: {exc}")
             return False
         if self.sim.done:
-            self._finish(SimulatorStatus.STATE_FINISHED, self.sim.end_reason())
+            self._finish(False, self.sim.end_reason())
             return False
         return True
 
     def _on_command(self, wheel: int, command: tuple) -> None:
         """``command``: a BrakeTorqueCommand as the flat tuple of :mod:`.wire`."""
-        if self.state != SimulatorStatus.STATE_RUNNING or not self._expected[wheel]:
+        if not self.run.running or not self._expected[wheel]:
             return
         k = self.sim.k
         i_sample, i_torque, i_wheel = self._command_fields
@@ -394,18 +385,14 @@ class SimulatorNode(Node):
             # a controller that joined (or came back) gets the span in force again
             for i, pub in enumerate(self.setpoint_pubs):
                 self.spans.matched(i, pub.matches)
-        if self.state == SimulatorStatus.STATE_WAITING:
-            if self.start_requested:
-                waiting = self.waiting_for()
-                if not waiting:
-                    self.start()
-                elif time.monotonic() >= self._next_wait_note:
-                    # a start that cannot happen says why, every few seconds
-                    if self._next_wait_note > 0.0:
-                        self.get_logger().info(f"start requested, waiting for {waiting}")
-                    self._next_wait_note = time.monotonic() + WAIT_NOTE_PERIOD
+        if self.run.wants_start:
+            step = self.run.look(self.waiting_for(), time.monotonic())
+            if step.start:
+                self.start()
+            elif step.note:
+                self.get_logger().info(step.note)  # a start that cannot happen says why
             return
-        if self.state != SimulatorStatus.STATE_RUNNING or self.mode != "lockstep":
+        if not self.run.running or self.mode != "lockstep":
             return
         if self._held:
             self._next_sample()  # an observer may have been dropped meanwhile
@@ -428,8 +415,7 @@ class SimulatorNode(Node):
                 f"{self.answer_timeout:g} s: holding {self.commands[i]:.1f} N m "
                 f"({self.answers.misses[i]} misses)")
         if failed is not None:
-            self._finish(SimulatorStatus.STATE_FAILED,
-                         f"{WHEELS[failed]} controller missed "
+            self._finish(True, f"{WHEELS[failed]} controller missed "
                          f"{self.answers.misses_in_row[failed]} samples in a row "
                          f"(max_misses = {self.max_misses})")
             return
@@ -450,19 +436,19 @@ class SimulatorNode(Node):
 
     def _on_observer(self, msg: ObserverProgress) -> None:
         self.observers.report(msg.observer, msg.sample, time.monotonic())
-        if self._held and self.state == SimulatorStatus.STATE_RUNNING:
+        if self._held and self.run.running:
             self._next_sample()
 
     def wall_deadline(self) -> float | None:
         """Realtime: the monotonic time sample k+1 is due (the spin loop wakes us then)."""
-        if self.mode != "realtime" or self.state != SimulatorStatus.STATE_RUNNING:
+        if self.mode != "realtime" or not self.run.running:
             return None
         return self.schedule.due(self.sim.k + 1)
 
     def on_wall_deadline(self) -> None:
         """Realtime: advance one period with the latest commands (:mod:`..pacing`: a late
         tick moves the schedule on, never the model through unpublished samples)."""
-        if self.state != SimulatorStatus.STATE_RUNNING:
+        if not self.run.running:
             return
         late = self.schedule.tick(time.monotonic(), self.sim.k)
         if late is None:
@@ -475,9 +461,6 @@ class SimulatorNode(Node):
         self._publish_sample()
 
     # ------------------------------------------------------------------ status
-    def _state_name(self) -> str:
-        return SIMULATOR_STATES[self.state]
-
     def _in_flight(self, on: bool) -> None:
         """The ``cpu_dma_latency`` request on while a sample awaits its answers (none do
         in an open-loop run)."""
@@ -492,39 +475,35 @@ class SimulatorNode(Node):
         if self.cpu_latency is not None:
             self.cpu_latency.close()
 
-    def _finish(self, state: int, message: str) -> None:
+    def _finish(self, failed: bool, message: str) -> None:
         self._in_flight(False)
-        self.state = state
-        self.message = message
+        ending = self.run.end(failed, message, self.sim.k, time.monotonic())
         # the state after the last command (stop distance and time are read from it)
         truth = self._msgs[0]
         fill_truth(truth, self.sim.state, self.roads, stamp(self.sim.t), self.sim.k)
         self.truth_pub.publish(truth)
-        log = self.get_logger().error if state == SimulatorStatus.STATE_FAILED \
-            else self.get_logger().info
-        log(f"run {self._state_name()} at t = {self.sim.t:.3f} s (sample {self.sim.k}): "
+        log = self.get_logger().error if failed else self.get_logger().info
+        log(f"run {self.run.name} at t = {self.sim.t:.3f} s (sample {self.sim.k}): "
             f"{message}")
         self._publish_status()
-        if self.exit_on_finish and self.exit_request is not None:
-            code = 1 if state == SimulatorStatus.STATE_FAILED else 0
-            # Leaving takes the writers' undelivered messages along: wait until every
-            # observer that reports its progress has the final sample (or is dropped), and
-            # give those that do not report (a probe) half a second.
-            final, since = self.sim.k, time.monotonic()
+        if ending is not None and self.exit_request is not None:
+            self.create_timer(0.05, lambda: self._leave_when_taken(ending), clock=self._steady)
 
-            def leave_when_taken() -> None:
-                taken, dropped = self.observers.caught_up(final, time.monotonic())
-                for observer in dropped:
-                    self.get_logger().warning(f"observer {observer} did not take the run's "
-                                              f"end within {self.observer_timeout:g} s")
-                if taken and time.monotonic() - since >= 0.5:
-                    self.exit_request.request(code)
-            self.create_timer(0.05, leave_when_taken, clock=self._steady)
+    def _leave_when_taken(self, ending: Ending) -> None:
+        """exit_on_finish: exit once the observers have the final sample
+        (:class:`moto_brake_sim.run_state.Ending`)."""
+        now = time.monotonic()
+        taken, dropped = self.observers.caught_up(ending.final_sample, now)
+        for observer in dropped:
+            self.get_logger().warning(f"observer {observer} did not take the run's "
+                                      f"end within {self.observer_timeout:g} s")
+        if ending.may_leave(taken, now) and self.exit_request is not None:
+            self.exit_request.request(ending.code)
 
     def status(self) -> SimulatorStatus:
         wall = None if self._started_wall is None else time.monotonic() - self._started_wall
         return status_message(lockstep=self.mode == "lockstep", state=self.state,
-                              message=self.message, sim=self.sim, wall=wall,
+                              message=self.run.message, sim=self.sim, wall=wall,
                               answers=self.answers, schedule=self.schedule, jitter=self.jitter,
                               latency=self.latency, rejected=self.rejected,
                               actuator=self.actuator, observers=self.observers)
