@@ -10,6 +10,10 @@ SIMULATOR_STATES`).
   ready (every expected controller and observer matched). ``~/start`` is idempotent while
   the run is on, so a client whose first answer was lost may ask again
   (:mod:`moto_brake_ros.services`); a finished or failed run must be reset first.
+- The graph is ready (:class:`GraphNeeds`) when the expected controllers subscribe the
+  sample's topics (and the IMU when they estimate the speed) and publish their commands,
+  the set-points have a reader per expected wheel, and ``extra_subscribers`` observers
+  (a recorder, a test probe) are matched on the ground truth, the status and /clock.
 - A requested start that still waits says what for every :data:`WAIT_NOTE_PERIOD` seconds
   (the first note one period after the first look at the graph).
 - ``exit_on_finish``: leaving takes the writers' undelivered messages along, so the process
@@ -26,7 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from moto_brake_ros.wire import SIMULATOR_STATES
+from moto_brake_ros.wire import SIMULATOR_STATES, WHEELS
 
 WAITING, RUNNING, FINISHED, FAILED = (SIMULATOR_STATES.index(name) for name in
                                       ("waiting", "running", "finished", "failed"))
@@ -61,6 +65,48 @@ class Ending:
     def may_leave(self, caught_up: bool, now: float) -> bool:
         """``caught_up``: every reporting observer has the final sample (or was dropped)."""
         return caught_up and now - self.since >= self.grace
+
+
+@dataclass(frozen=True)
+class GraphCounts:
+    """The matched endpoints of the simulator's topics, as the node counts them."""
+
+    wheel_speeds: int           # subscribers of wheel_speeds
+    vehicle_speed: int          # subscribers of vehicle_speed
+    imu: int                    # subscribers of imu
+    observers: tuple[int, ...]  # subscribers of vehicle_state, status (and /clock if published)
+    commands: tuple[int, int]   # publishers of brake_torque/front|rear
+    setpoints: tuple[int, int]  # subscribers of slip_setpoint/front|rear
+
+
+@dataclass(frozen=True)
+class GraphNeeds:
+    """What the start waits for (module docstring)."""
+
+    expected: tuple[bool, bool]   # the wheels whose controllers are expected
+    extra_subscribers: int = 0    # observers of the ground truth, the status and /clock
+    imu_reason: str = ""          # why the controllers' imu is waited for ('': it is not)
+    setpoints: bool = True        # the simulator publishes the set-points
+
+    def missing(self, counts: GraphCounts) -> str:
+        """The first thing the graph lacks, for a log line ('' when it is ready)."""
+        n = sum(self.expected)
+        for count, topic in ((counts.wheel_speeds, "wheel_speeds"),
+                             (counts.vehicle_speed, "vehicle_speed")):
+            if count < n:
+                return f"{n} subscriber(s) of {topic} (the expected controllers)"
+        if self.imu_reason and counts.imu < n:
+            return f"{n} subscriber(s) of imu ({self.imu_reason})"
+        # matched, not only discovered: a volatile reader matched after the start would
+        # miss the run's first messages
+        if any(count < self.extra_subscribers for count in counts.observers):
+            return f"{self.extra_subscribers} observer(s) (extra_subscribers)"
+        for i, expected in enumerate(self.expected):
+            if expected and counts.commands[i] < 1:
+                return f"a brake_torque/{WHEELS[i]} publisher"
+            if expected and self.setpoints and counts.setpoints[i] < 1:
+                return f"a slip_setpoint/{WHEELS[i]} subscriber"
+        return ""
 
 
 class RunState:

@@ -65,7 +65,7 @@ from moto_brake_ros.wire import HEADER_FIELDS, WHEELS, FlatCodec
 from moto_brake_sim.nodes.messages import fill_truth, stamp, status_message
 from moto_brake_sim.pacing import (CommandTimeout, LockstepPacing, ObserverPacing,
                                    RealtimePacing, applied_torques, command_refusal)
-from moto_brake_sim.run_state import Ending, RunState
+from moto_brake_sim.run_state import Ending, GraphCounts, GraphNeeds, RunState
 from moto_brake_sim.setpoint_spans import SetpointSpans
 from moto_brake_sim.timing import RecentValues
 
@@ -179,6 +179,11 @@ class SimulatorNode(Node):
         self.create_service(Trigger, "~/reset", self._on_reset)
 
         self._expected = [w in self.controllers for w in WHEELS]
+        estimates = self.wait_for_imu or self.scenario.speed_source == "estimated"
+        self.graph_needs = GraphNeeds(
+            (self._expected[0], self._expected[1]), self.extra_subscribers,
+            f"speed_source {self.scenario.speed_source}, wait_for_imu {self.wait_for_imu}: "
+            "controllers that estimate the speed" if estimates else "", self.publish_setpoints)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.exit_request: ExitRequest | None = None  # set by the runner
         self._msgs = (VehicleState(),
@@ -265,28 +270,17 @@ class SimulatorNode(Node):
 
     def waiting_for(self) -> str:
         """What the start still waits for ('' when nothing): see :meth:`graph_ready`."""
-        n = sum(self._expected)
-        for pub, name in ((self.wheel_pub, "wheel_speeds"), (self.speed_pub, "vehicle_speed")):
-            if pub.get_subscription_count() < n:
-                return f"{n} subscriber(s) of {name} (the expected controllers)"
-        if (self.wait_for_imu or self.scenario.speed_source == "estimated") and \
-                self.imu_pub.get_subscription_count() < n:
-            return (f"{n} subscriber(s) of imu (speed_source {self.scenario.speed_source}, "
-                    f"wait_for_imu {self.wait_for_imu}: controllers that estimate the speed)")
-        # matched here, not only discovered: a volatile reader matched after the start
-        # would miss the run's first messages
         observed = (self.truth_pub, self.status_pub) + \
             ((self.clock_pub,) if self.publish_clock else ())
-        for pub in observed:
-            if pub.get_subscription_count() < self.extra_subscribers:
-                return f"{self.extra_subscribers} observer(s) (extra_subscribers)"
-        for i, expected in enumerate(self._expected):
-            if expected and self.command_subs[i].get_publisher_count() < 1:
-                return f"a brake_torque/{WHEELS[i]} publisher"
-            if expected and self.publish_setpoints and \
-                    self.setpoint_pubs[i].get_subscription_count() < 1:
-                return f"a slip_setpoint/{WHEELS[i]} subscriber"
-        return ""
+        front, rear = self.command_subs
+        return self.graph_needs.missing(GraphCounts(
+            wheel_speeds=self.wheel_pub.get_subscription_count(),
+            vehicle_speed=self.speed_pub.get_subscription_count(),
+            imu=self.imu_pub.get_subscription_count(),
+            observers=tuple(pub.get_subscription_count() for pub in observed),
+            commands=(front.get_publisher_count(), rear.get_publisher_count()),
+            setpoints=(self.setpoint_pubs[0].get_subscription_count(),
+                       self.setpoint_pubs[1].get_subscription_count())))
 
     # ------------------------------------------------------------------ samples
     def _publish_sample(self) -> None:
