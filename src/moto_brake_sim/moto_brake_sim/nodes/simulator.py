@@ -38,8 +38,10 @@ another wheel's code or a sample not yet published is dropped and counted
 under SCHED_FIFO; a PM QoS request on while samples are in flight (the whole run in
 lockstep; in realtime from each tick until every expected controller answered it).
 
-The model, sensors and scenario are :class:`moto_brake_sim.simulation.Simulation`; this node
-only moves its samples and commands through ROS.
+The model, sensors and scenario are :class:`moto_brake_sim.simulation.Simulation`, the run's
+states, its start and its end :class:`moto_brake_sim.run_state.RunState` (what the start
+waits for: :class:`moto_brake_sim.run_state.GraphNeeds`); this node moves the samples and
+commands through ROS and acts on their answers.
 """
 from __future__ import annotations
 
