@@ -1,7 +1,8 @@
 """Timing statistics of the simulator loop (tick jitter, command latency), no ROS.
 
 Percentiles over a bounded window of the most recent values, so a long realtime run
-reports its current behaviour in constant memory.
+reports its current behaviour in constant memory; the send times of the recent samples,
+which a realtime command's latency is counted from.
 """
 from __future__ import annotations
 
@@ -40,3 +41,22 @@ class RecentValues:
     def clear(self) -> None:
         self._next = 0
         self.count = 0
+
+
+class SendTimes:
+    """The wall times the last ``keep`` samples went out. In realtime a command may answer
+    an older sample than the latest one; its latency counts from that sample's publish."""
+
+    def __init__(self, keep: int = 1000):
+        self.keep = keep
+        self._at: dict[int, float] = {}
+
+    def sent(self, k: int, now: float) -> None:
+        """Sample ``k`` went out at ``now`` (samples go out in order, one k after another)."""
+        self._at[k] = now
+        self._at.pop(k - self.keep, None)
+
+    def latency(self, k: int, now: float) -> float | None:
+        """Seconds from sample ``k``'s publish to ``now``; None for a sample not kept."""
+        at = self._at.get(k)
+        return None if at is None else now - at

@@ -1,8 +1,11 @@
-"""The simulator's timing statistics: nearest-rank percentiles over the last N values."""
+"""The simulator's timing statistics: nearest-rank percentiles over the last N values, the
+recent samples' send times."""
 import math
 import random
 
-from moto_brake_sim.timing import RecentValues
+import pytest
+
+from moto_brake_sim.timing import RecentValues, SendTimes
 
 
 def nearest_rank(values, q):
@@ -37,3 +40,13 @@ def test_empty_and_cleared_window_is_nan():
     w.add(1.0)
     w.clear()
     assert math.isnan(w.percentile(50)) and w.count == 0
+
+
+def test_send_times_give_the_latency_of_the_recent_samples_only():
+    sent = SendTimes(keep=3)
+    for k in range(5):
+        sent.sent(k, 10.0 + k * 1e-3)
+    assert sent.latency(4, 10.0045) == pytest.approx(0.0005)
+    assert sent.latency(2, 10.005) == pytest.approx(0.003)
+    assert sent.latency(1, 10.005) is None  # older than the last 3 samples
+    assert sent.latency(7, 10.005) is None  # not sent yet

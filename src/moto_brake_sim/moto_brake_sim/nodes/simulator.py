@@ -69,7 +69,7 @@ from moto_brake_sim.pacing import (CommandTimeout, LockstepPacing, ObserverPacin
                                    RealtimePacing, applied_torques, command_refusal)
 from moto_brake_sim.run_state import Ending, GraphCounts, GraphNeeds, RunState
 from moto_brake_sim.setpoint_spans import SetpointSpans
-from moto_brake_sim.timing import RecentValues
+from moto_brake_sim.timing import RecentValues, SendTimes
 
 MODES = ("lockstep", "realtime")
 
@@ -234,7 +234,7 @@ class SimulatorNode(Node):
         self.last_command_sample = self.actuator.last_sample
         self.jitter = RecentValues()
         self.latency = RecentValues()
-        self._sent_at: dict[int, float] = {}
+        self._sent_at = SendTimes()
         self._started_wall: float | None = None
         self._published_at = 0.0
         return reply
@@ -311,8 +311,7 @@ class SimulatorNode(Node):
         self._published_at = now
         if self.mode == "realtime":
             # realtime commands answer older samples too: keep when each went out
-            self._sent_at[k] = now
-            self._sent_at.pop(k - 1000, None)
+            self._sent_at.sent(k, now)
         # the wheel speeds complete a controller's input
         self.wheel_pub.publish_values(wheel_speeds)
         # Nobody waits for these: they go out after the sample, off the loop's critical
@@ -362,9 +361,9 @@ class SimulatorNode(Node):
         if self.mode == "realtime":
             self.commands[wheel] = torque
             self.actuator.command(wheel, sample)
-            sent = self._sent_at.get(sample)
-            if sent is not None:
-                self.latency.add(time.monotonic() - sent)
+            latency = self._sent_at.latency(sample, time.monotonic())
+            if latency is not None:
+                self.latency.add(latency)
             if self.cpu_latency is not None and all(
                     self.last_command_sample[i] >= k for i in range(2) if self._expected[i]):
                 self._in_flight(False)
