@@ -105,6 +105,13 @@ def command_refusal(wheel: int, torque: float, code: int, sample: int, published
     return f"torque {torque!r}, wheel code {code}, sample {sample} (published: {published})"
 
 
+def unanswered(expected: tuple[bool, bool] | list[bool], last_sample: list[int],
+               k: int) -> list[int]:
+    """Realtime: the expected wheels whose latest command (``last_sample``) answers a sample
+    older than ``k``."""
+    return [i for i in range(2) if expected[i] and last_sample[i] < k]
+
+
 def applied_torques(expected: tuple[bool, bool], commands: list[float],
                     open_loop: tuple[float, float], actuator: CommandTimeout | None,
                     k: int) -> tuple[float, float]:
@@ -160,9 +167,8 @@ class LockstepPacing:
     def count_late(self, last_sample: list[int], k: int) -> None:
         """Realtime: a tick after sample ``k`` is due; an expected wheel whose latest
         command (``last_sample``) answers an older sample missed it."""
-        for i in range(2):
-            if self.expected[i] and last_sample[i] < k:
-                self.misses[i] += 1
+        for i in unanswered(self.expected, last_sample, k):
+            self.misses[i] += 1
 
 
 @dataclass

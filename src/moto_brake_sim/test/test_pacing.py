@@ -1,7 +1,7 @@
 """The two pacing protocols of the simulator, without ROS."""
 import pytest
 
-from moto_brake_sim.pacing import LockstepPacing, RealtimePacing
+from moto_brake_sim.pacing import LockstepPacing, RealtimePacing, unanswered
 
 
 def test_realtime_ticks_on_schedule_advance_one_period_each():
@@ -110,6 +110,12 @@ def test_realtime_late_commands_count_as_misses():
     pacing.count_late([4, -1], k=5)      # the front answered sample 4 only; no rear expected
     pacing.count_late([5, -1], k=5)
     assert pacing.misses == [1, 0]
+
+
+def test_the_wheels_a_realtime_tick_still_waits_for():
+    assert unanswered((True, True), [4, 5], k=5) == [0]
+    assert unanswered((False, True), [-1, 5], k=5) == []   # every expected one answered
+    assert unanswered([True, True], [-1, -1], k=0) == [0, 1]
 
 
 def test_observers_hold_the_run_only_when_too_far_behind():

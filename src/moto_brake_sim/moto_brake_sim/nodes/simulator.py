@@ -66,7 +66,8 @@ from moto_brake_ros.runner import ExitRequest, StartupError, run_nodes
 from moto_brake_ros.wire import HEADER_FIELDS, WHEELS, FlatCodec
 from moto_brake_sim.nodes.messages import fill_truth, stamp, status_message
 from moto_brake_sim.pacing import (CommandTimeout, LockstepPacing, ObserverPacing,
-                                   RealtimePacing, applied_torques, command_refusal)
+                                   RealtimePacing, applied_torques, command_refusal,
+                                   unanswered)
 from moto_brake_sim.run_state import Ending, GraphCounts, GraphNeeds, RunState
 from moto_brake_sim.setpoint_spans import SetpointSpans
 from moto_brake_sim.timing import RecentValues, SendTimes
@@ -364,9 +365,9 @@ class SimulatorNode(Node):
             latency = self._sent_at.latency(sample, time.monotonic())
             if latency is not None:
                 self.latency.add(latency)
-            if self.cpu_latency is not None and all(
-                    self.last_command_sample[i] >= k for i in range(2) if self._expected[i]):
-                self._in_flight(False)
+            if self.cpu_latency is not None and \
+                    not unanswered(self._expected, self.last_command_sample, k):
+                self._in_flight(False)  # every expected controller answered this tick
             return
         if sample != k or self.answers.answered[wheel]:
             return  # an answer to an earlier sample that timed out: already handled
