@@ -168,11 +168,14 @@ class RunState:
             raise RuntimeError(f"cannot start: the run is {self.name}")
         self.state = RUNNING
 
-    def end(self, failed: bool, message: str, final_sample: int, now: float) -> Ending | None:
-        """The run ended at ``final_sample`` (``message``: why); with ``exit_on_finish`` the
-        :class:`Ending` that says when the process may exit."""
+    def end(self, failed: bool, message: str) -> None:
+        """The run ended (``message``: why)."""
         self.state = FAILED if failed else FINISHED
         self.message = message
-        if not self.exit_on_finish:
+
+    def ending(self, final_sample: int, now: float) -> Ending | None:
+        """With ``exit_on_finish``, for a run that ended at ``final_sample`` (its final
+        status out at ``now``): the :class:`Ending` that says when the process may exit."""
+        if not self.exit_on_finish or self.state not in (FINISHED, FAILED):
             return None
-        return Ending(final_sample, 1 if failed else 0, now)
+        return Ending(final_sample, 1 if self.state == FAILED else 0, now)

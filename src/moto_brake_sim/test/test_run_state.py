@@ -36,7 +36,7 @@ def test_start_is_idempotent_while_running_and_refused_once_ended():
     run.begin()
     assert run.request_start() == (True, "the run is already running")
     assert run.running
-    run.end(False, "stopped: v < 1 m/s", final_sample=1500, now=3.0)
+    run.end(False, "stopped: v < 1 m/s")
     assert run.state == FINISHED and run.message == "stopped: v < 1 m/s"
     assert run.request_start() == (False, "cannot start: the run is finished")
     with pytest.raises(RuntimeError, match="cannot start: the run is finished"):
@@ -47,7 +47,7 @@ def test_reset_makes_a_new_waiting_run():
     run = RunState(autostart=False, exit_on_finish=False)
     run.request_start()
     run.begin()
-    run.end(True, "model failed", final_sample=10, now=1.0)
+    run.end(True, "model failed")
     assert run.state == FAILED
     assert run.reset() == (True, "reset: waiting for ~/start or autostart")
     assert run.state == WAITING and run.message == "" and not run.wants_start
@@ -74,17 +74,22 @@ def test_the_first_note_after_a_reset_comes_one_period_after_its_first_look():
     assert run.look("x", 20.0).note == "start requested, waiting for x"
 
 
-def test_no_exit_without_exit_on_finish():
+def test_no_exit_without_exit_on_finish_nor_before_the_end():
     run = RunState(autostart=True, exit_on_finish=False)
     run.begin()
-    assert run.end(False, "t_max", final_sample=100, now=0.0) is None
+    run.end(False, "t_max")
+    assert run.ending(final_sample=100, now=0.0) is None
+    running = RunState(autostart=True, exit_on_finish=True)
+    running.begin()
+    assert running.ending(final_sample=100, now=0.0) is None
 
 
 @pytest.mark.parametrize("failed, code", [(False, 0), (True, 1)])
 def test_exit_on_finish_waits_for_the_observers_and_the_grace(failed, code):
     run = RunState(autostart=True, exit_on_finish=True)
     run.begin()
-    ending = run.end(failed, "why", final_sample=1234, now=100.0)
+    run.end(failed, "why")
+    ending = run.ending(final_sample=1234, now=100.0)
     assert ending is not None and ending.final_sample == 1234 and ending.code == code
     assert not ending.may_leave(caught_up=True, now=100.0 + EXIT_GRACE / 2)
     assert not ending.may_leave(caught_up=False, now=100.0 + 60.0)  # a recorder still behind

@@ -473,7 +473,7 @@ class SimulatorNode(Node):
 
     def _finish(self, failed: bool, message: str) -> None:
         self._in_flight(False)
-        ending = self.run.end(failed, message, self.sim.k, time.monotonic())
+        self.run.end(failed, message)
         # the state after the last command (stop distance and time are read from it)
         truth = self._msgs[0]
         fill_truth(truth, self.sim.state, self.roads, stamp(self.sim.t), self.sim.k)
@@ -482,6 +482,7 @@ class SimulatorNode(Node):
         log(f"run {self.run.name} at t = {self.sim.t:.3f} s (sample {self.sim.k}): "
             f"{message}")
         self._publish_status()
+        ending = self.run.ending(self.sim.k, time.monotonic())
         if ending is not None and self.exit_request is not None:
             self.create_timer(0.05, lambda: self._leave_when_taken(ending), clock=self._steady)
 
