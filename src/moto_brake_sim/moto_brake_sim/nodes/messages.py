@@ -1,7 +1,10 @@
-"""The simulator's messages from the model's values: stamps, the ground truth, the status.
+"""The simulator's messages from the model's values: stamps, the per-sample sensor
+messages, the set-points, the ground truth, the status.
 
-The per-sample sensor messages go out as flat tuples (:mod:`moto_brake_ros.wire`); the
-ground truth, published only while somebody listens, is filled into one reused message.
+The per-sample sensor messages go out as flat tuples (:mod:`moto_brake_ros.wire`: the
+fields ``WHEEL_SPEEDS_FIELDS`` / ``VEHICLE_SPEED_FIELDS`` of their codecs, in that order);
+the ground truth, published only while somebody listens, and the set-points are filled
+into reused messages.
 """
 from __future__ import annotations
 
@@ -9,14 +12,38 @@ from typing import Mapping
 
 from builtin_interfaces.msg import Time
 
-from moto_brake_msgs.msg import SimulatorStatus, VehicleState
+from moto_brake_msgs.msg import SimulatorStatus, SlipSetpoint, VehicleState
 from moto_brake_ros.frames import BASE_FRAME
+from moto_brake_ros.wire import HEADER_FIELDS
+
+# the fields of the flat tuples the sample's sensor messages go out as (their codecs')
+WHEEL_SPEEDS_FIELDS = HEADER_FIELDS + ("sample", "front", "rear", "front_valid", "rear_valid")
+VEHICLE_SPEED_FIELDS = HEADER_FIELDS + ("sample", "speed", "valid")
 
 
 def stamp(t: float) -> Time:
     """The header stamp of simulated time ``t`` [s] (nanoseconds rounded)."""
     ns = int(round(t * 1e9))
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def vehicle_speed_values(sec: int, nanosec: int, sample) -> tuple:
+    """The VehicleSpeed of ``sample`` (a ``moto_brake_sim.simulation.SensorSample``) as the
+    tuple of ``VEHICLE_SPEED_FIELDS``, stamped ``sec``, ``nanosec``."""
+    return (sec, nanosec, BASE_FRAME, sample.k, sample.v, sample.valid_v)
+
+
+def wheel_speeds_values(sec: int, nanosec: int, sample) -> tuple:
+    """The WheelSpeeds of ``sample`` as the tuple of ``WHEEL_SPEEDS_FIELDS``."""
+    return (sec, nanosec, BASE_FRAME, sample.k, sample.w_f, sample.w_r, sample.valid_f,
+            sample.valid_r)
+
+
+def fill_setpoint(msg: SlipSetpoint, span, at: Time) -> None:
+    """Fill ``msg`` (its wheel and frame set once) with ``span`` (a
+    ``moto_brake_sim.setpoint_spans.SetpointSpan``: the slip and the samples it holds for)."""
+    msg.header.stamp = at
+    msg.sample, msg.last_sample, msg.slip = span.sample, span.last_sample, span.slip
 
 
 def fill_truth(msg: VehicleState, s, roads: Mapping, at: Time, k: int) -> None:

@@ -63,8 +63,10 @@ from moto_brake_ros.intra import (CountedPublisher, IntraProcess, Refusals, make
 from moto_brake_ros.qos import (CONTROL_DEPTH, control_qos, observer_qos, progress_qos,
                                 status_qos)
 from moto_brake_ros.runner import ExitRequest, StartupError, run_nodes
-from moto_brake_ros.wire import HEADER_FIELDS, WHEELS, FlatCodec
-from moto_brake_sim.nodes.messages import fill_truth, stamp, status_message
+from moto_brake_ros.wire import WHEELS, FlatCodec
+from moto_brake_sim.nodes.messages import (VEHICLE_SPEED_FIELDS, WHEEL_SPEEDS_FIELDS,
+                                           fill_setpoint, fill_truth, stamp, status_message,
+                                           vehicle_speed_values, wheel_speeds_values)
 from moto_brake_sim.pacing import (CommandTimeout, LockstepPacing, ObserverPacing,
                                    RealtimePacing, applied_torques, command_refusal,
                                    unanswered)
@@ -150,12 +152,9 @@ class SimulatorNode(Node):
         qos = control_qos()
         # the two messages of every sample go out as tuples, serialized by nodes.wire
         self.wheel_pub = make_publisher(self, intra, WheelSpeeds, "wheel_speeds", qos,
-                                        FlatCodec(WheelSpeeds, HEADER_FIELDS + (
-                                            "sample", "front", "rear", "front_valid",
-                                            "rear_valid")))
+                                        FlatCodec(WheelSpeeds, WHEEL_SPEEDS_FIELDS))
         self.speed_pub = make_publisher(self, intra, VehicleSpeed, "vehicle_speed", qos,
-                                        FlatCodec(VehicleSpeed, HEADER_FIELDS + (
-                                            "sample", "speed", "valid")))
+                                        FlatCodec(VehicleSpeed, VEHICLE_SPEED_FIELDS))
         # the IMU of the sample: what a controller with speed_source estimated waits for
         self.imu_pub = make_publisher(self, intra, imu.codec().msg_type, "imu", qos, imu.codec())
         self._imu_variance = imu.noise_variances(self.scenario.sensors.imu.noise)
@@ -295,18 +294,14 @@ class SimulatorNode(Node):
             # a set-point only where it changes, naming the samples it holds for: two
             # messages per sample fewer, and the controllers still pair by sample index
             for span in self.spans.due(k, (sample.setpoint_f, sample.setpoint_r)):
-                msg = setpoints[span.wheel]
-                msg.header.stamp = sample_stamp
-                msg.sample, msg.last_sample, msg.slip = span.sample, span.last_sample, span.slip
-                self.setpoint_pubs[span.wheel].publish(msg)
+                fill_setpoint(setpoints[span.wheel], span, sample_stamp)
+                self.setpoint_pubs[span.wheel].publish(setpoints[span.wheel])
         sec, nanosec = sample_stamp.sec, sample_stamp.nanosec
-        self.speed_pub.publish_values((sec, nanosec, BASE_FRAME, k, sample.v,
-                                       sample.valid_v))
+        self.speed_pub.publish_values(vehicle_speed_values(sec, nanosec, sample))
         self.imu_pub.publish_values(imu.imu_values(sec, nanosec, sample.ax, sample.az,
                                                    sample.pitch_rate, sample.valid_imu,
                                                    self._imu_variance))
-        wheel_speeds = (sec, nanosec, BASE_FRAME, k, sample.w_f, sample.w_r, sample.valid_f,
-                        sample.valid_r)
+        wheel_speeds = wheel_speeds_values(sec, nanosec, sample)
         self.answers.published()
         now = time.monotonic()
         self._published_at = now
