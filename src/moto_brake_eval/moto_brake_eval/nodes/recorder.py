@@ -143,10 +143,15 @@ class Recorder:
         from rclpy.clock import Clock, ClockType
 
         steady = Clock(clock_type=ClockType.STEADY_TIME)
-        node.create_timer(0.2, self.discover, clock=steady)
+        self._reports: list = []  # one per simulator status recorded (_progress_reporter)
+        node.create_timer(0.2, self._tick, clock=steady)
         if flush_interval > 0:
             node.create_timer(flush_interval, writer.flush, clock=steady)
         self.discover()
+
+    def _tick(self) -> None:
+        self.discover()
+        self.report_progress()
 
     def discover(self) -> None:
         """Subscribe every newly appeared topic that is selected and has a publisher."""
@@ -209,27 +214,54 @@ class Recorder:
 
     def _progress_reporter(self, status_topic: str):
         """A function that reports, for each status of that simulator the recording took,
-        the status's sample on the simulator's ``observer_progress``: everything the
-        simulator sent before that status was taken before it (one queue, in arrival
-        order), so a lockstep run waits for this recording instead of outrunning it
-        (:class:`moto_brake_sim.pacing.ObserverPacing`)."""
+        how far the recording holds the run on the simulator's ``observer_progress``, so a
+        lockstep run waits for this recording instead of outrunning it
+        (:class:`moto_brake_sim.pacing.ObserverPacing`): the status's sample, but no
+        further than the simulator's per-sample topics have come in. Each topic is a
+        reader of its own and DDS does not order across them: under load a status arrives
+        while hundreds of ``wheel_speeds`` are still on their way, and a simulator that
+        left on the status alone took them with it. The discovery timer reports again
+        when those topics have caught up after the last status (:meth:`report_progress`)."""
         from rclpy.serialization import deserialize_message
 
+        from moto_brake_eval.run_completeness import PER_SAMPLE_TOPICS
         from moto_brake_msgs.msg import ObserverProgress, SimulatorStatus
         from moto_brake_ros.qos import progress_qos
 
+        namespace = status_topic[:-len("/status")]
         topic = status_topic[:-len("status")] + "observer_progress"
         self.ignored.add(topic)  # pacing traffic of its own making, not the run's
         publisher = self.node.create_publisher(ObserverProgress, topic, progress_qos())
         report = ObserverProgress(observer=self.node.get_fully_qualified_name())
+        per_sample = [(f"{namespace}/{t}", extra) for t, extra in PER_SAMPLE_TOPICS.items()]
+        counts = self.counts
+        # the last status's sample and missed realtime ticks, the last report
+        state = {"status": -1, "missed": 0, "sent": -1}
+
+        def send() -> None:
+            # sample k's messages in on a per-sample topic: count - extra = k + 1, less
+            # the realtime ticks that published nothing (run_completeness)
+            held = min([state["status"]] + [counts[name] - extra + state["missed"]
+                                             for name, extra in per_sample if name in counts])
+            if held > state["sent"]:
+                report.sample = state["sent"] = held
+                publisher.publish(report)
 
         def progress(data: bytes) -> None:
             try:
-                report.sample = deserialize_message(data, SimulatorStatus).sample
+                status = deserialize_message(data, SimulatorStatus)
             except Exception:  # rclpy's own error types; a bad status is the run's problem
                 return
-            publisher.publish(report)
+            state["status"], state["missed"] = status.sample, status.missed_ticks
+            send()
+
+        self._reports.append(send)
         return progress
+
+    def report_progress(self) -> None:
+        """Report again what the per-sample topics brought in since the last status."""
+        for send in self._reports:
+            send()
 
     def _warn(self, text: str) -> None:
         self.node.get_logger().warning(text)
