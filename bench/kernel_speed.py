@@ -42,12 +42,6 @@ from pathlib import Path
 
 from emit import emit
 
-ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("moto_brake_jit", "moto_brake_sim", "moto_brake_control", "moto_brake_eval",
-            "moto_brake_ros")
-for pkg in PACKAGES:
-    sys.path.insert(0, str(ROOT / "src" / pkg))
-
 SCENARIO = "paper_steps"
 ESTIMATED = ("emergency_wet_asphalt", "abs")     # speed_source: estimated, auto set-point
 MODEL_SECONDS = 3.0
@@ -155,8 +149,6 @@ def _load() -> float:
 def _child_env(**extra) -> dict:
     env = dict(os.environ)
     env.pop("NUMBA_CACHE_DIR", None)       # moto_brake_jit derives it from the cache dir
-    env["PYTHONPATH"] = os.pathsep.join(str(ROOT / "src" / p) for p in PACKAGES) + \
-        os.pathsep + env.get("PYTHONPATH", "")
     env.update(extra)
     return env
 

@@ -118,18 +118,76 @@ def curve_peak(t1, t2, t3, cap):
     return cap if t1 * t2 > t3 else 0.0
 
 
+# the bracket of `target_slip`: half width [slip], and the margin on (24) and its slope,
+# relative to the curve's size, far beyond the rounding error of evaluating them (~1e-14)
+BRACKET = 1e-8
+BRACKET_TOL = 1e-12
+
+
 @njit
 def target_slip(t1, t2, t3, peak, margin):
-    """Smallest slip in [0, peak] with mu >= (1 - margin) mu(peak) (mu rises there)."""
-    goal = (1.0 - margin) * burckhardt(peak, t1, t2, t3)
+    """Smallest slip in [0, peak] with mu >= (1 - margin) mu(peak) (mu rises there): 20
+    bisection steps on (24) (0.45 / 2^20 < 1e-6 of slip).
+
+    The steps whose midpoint lies outside :func:`_goal_bracket` take the branch the
+    evaluation of (24) would take there (the curve is monotone on each side), the others
+    evaluate it: the floats of a plain bisection with a third of its ``exp`` calls."""
+    e_p = math.exp(-t2 * peak)
+    goal = (1.0 - margin) * (t1 * (1.0 - e_p) - t3 * peak)     # (24) at the peak
+    below, above = _goal_bracket(t1, t2, t3, peak, e_p, goal)
     lo, hi = 0.0, peak
-    for _ in range(20):       # 0.45 / 2^20 < 1e-6 of slip
+    for _ in range(20):
         mid = 0.5 * (lo + hi)
-        if burckhardt(mid, t1, t2, t3) >= goal:
+        if mid >= above:
+            reached = True
+        elif mid <= below:
+            reached = False
+        else:
+            reached = burckhardt(mid, t1, t2, t3) >= goal
+        if reached:
             hi = mid
         else:
             lo = mid
     return hi
+
+
+@njit
+def _goal_bracket(t1, t2, t3, peak, e_p, goal):
+    """``(below, above)``: (24) is surely below ``goal`` on [0, below] and surely reaches it
+    on [above, peak], as evaluated in floats; ``(-inf, inf)`` when that cannot be shown.
+
+    The root of ``mu(lambda) = goal`` by Newton's method, started from the quadratic of
+    (24) at the peak; then, with ``tol`` far above the rounding error of (24): for
+    ``t1, t2 > 0`` the curve is concave, so it stays at or above ``min(mu(above),
+    mu(peak)) >= goal + tol`` on [above, peak], and with a positive slope at ``below``
+    it rises on [0, below] and stays at or below ``mu(below) < goal - tol`` there."""
+    if not (t1 > 0.0 and t2 > 0.0):
+        return -math.inf, math.inf
+    size = abs(t1) + abs(t3)
+    tol = BRACKET_TOL * size
+    tol_slope = BRACKET_TOL * (t1 * t2 + abs(t3))
+    # mu(peak - h) ~ mu_p - slope h - curv h^2 / 2 = goal
+    slope = t1 * t2 * e_p - t3
+    curv = t1 * t2 * t2 * e_p
+    room = (t1 * (1.0 - e_p) - t3 * peak) - goal
+    if not (room >= tol and slope >= 0.0):
+        return -math.inf, math.inf
+    x = max(peak - 2.0 * room / (slope + math.sqrt(slope * slope + 2.0 * curv * room)), 0.0)
+    for _ in range(8):
+        e = math.exp(-t2 * x)
+        d = t1 * t2 * e - t3
+        if not d > 0.0:
+            return -math.inf, math.inf
+        step = (t1 * (1.0 - e) - t3 * x - goal) / d
+        x = max(x - step, 0.0)
+        if abs(step) < 0.01 * BRACKET:
+            break
+    below, above = x - BRACKET, x + BRACKET
+    e_b = math.exp(-t2 * below)
+    if not (t1 * (1.0 - e_b) - t3 * below < goal - tol and t1 * t2 * e_b - t3 > tol_slope
+            and burckhardt(above, t1, t2, t3) >= goal + tol):
+        return -math.inf, math.inf
+    return below, above
 
 
 def friction_params(config: EstimationConfig, wheel: str, vehicle, dt: float) -> np.ndarray:

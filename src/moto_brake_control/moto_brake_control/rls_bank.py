@@ -11,7 +11,11 @@ import math
 from moto_brake_jit import njit
 
 
-@njit
+# error_model "numpy": the divisions without Python's zero check, whose branch kept the
+# models' loop from being vectorised; none of them can divide by zero (den >= rho > 0 for
+# the positive semi-definite P, tr > trace_max > 0 where it divides), so the floats are the
+# ones the interpreted code computes
+@njit(error_model="numpy")
 def bank_update(t2, phi1, th1, th3, P11, P12, P22, cost, lam, c, phi2, y, rho,
                 trace_max, best):
     """Update every model with the sample (lam, y); returns (best model, its a-priori error).
