@@ -2,19 +2,58 @@
 
 `friction_estimator.FrictionEstimator` keeps one RLS per ``theta2`` of its grid; per
 sample each needs ~25 float operations, which numpy spends ~100 us on in array-call
-overhead for two wheels. This loop does the same arithmetic in place, model by model.
+overhead for two wheels. This loop does the same arithmetic in place, model by model,
+written so the compiler runs several models per instruction (SIMD): no call (the
+regressors' exponential is :func:`exp_poly`, plain arithmetic), one division per model.
 """
 from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from moto_brake_jit import njit
 
+# exp(x) = 2^k e^r with x = k ln 2 + r, |r| <= ln 2 / 2 (Cody & Waite's argument reduction;
+# ln 2 split as in fdlibm's e_exp.c, so that k * LN2_HI is exact), e^r by its Taylor
+# polynomial of degree 13 (remainder < 4e-18 relative), 2^k from a table
+LN2_HI = 6.93147180369123816490e-01
+LN2_LO = 1.90821492927058770002e-10
+INV_LN2 = 1.44269504088896338700e+00
+EXP_LO, EXP_HI = -708.0, 709.0          # 2^k stays a normal float
+POW2 = 2.0 ** np.arange(-1022.0, 1024.0)
+(F0, F1, F2, F3, F4, F5, F6, F7, F8, F9, F10, F11, F12,
+ F13) = (1.0 / math.factorial(n) for n in range(14))
 
-# error_model "numpy": the divisions without Python's zero check, whose branch kept the
-# models' loop from being vectorised; none of them can divide by zero (den >= rho > 0 for
-# the positive semi-definite P, tr > trace_max > 0 where it divides), so the floats are the
-# ones the interpreted code computes
+
+@njit(error_model="numpy")
+def exp_poly(x):
+    """``exp(x)`` within 1 ulp of libm's on [-708, 709] in arithmetic alone (no call), so
+    a loop over it vectorises; below -708 it is ``exp(-708)`` (``1 - exp(x)`` is 1 exactly
+    either way), above 709 ``inf``."""
+    xc = min(max(x, EXP_LO), EXP_HI)
+    k = math.floor(xc * INV_LN2 + 0.5)
+    r = (xc - k * LN2_HI) - k * LN2_LO
+    p = F13 * r + F12
+    p = p * r + F11
+    p = p * r + F10
+    p = p * r + F9
+    p = p * r + F8
+    p = p * r + F7
+    p = p * r + F6
+    p = p * r + F5
+    p = p * r + F4
+    p = p * r + F3
+    p = p * r + F2
+    p = p * r + F1
+    p = p * r + F0
+    e = p * POW2[k + 1022]
+    return math.inf if x > EXP_HI else e
+
+
+# error_model "numpy": IEEE division without Python's zero check, whose branch keeps a loop
+# from being vectorised; no division here can be by zero (den >= rho > 0 for the positive
+# semi-definite P, tr > trace_max > 0 where it divides)
 @njit(error_model="numpy")
 def bank_update(t2, phi1, th1, th3, P11, P12, P22, cost, lam, c, phi2, y, rho,
                 trace_max, best):
@@ -28,32 +67,36 @@ def bank_update(t2, phi1, th1, th3, P11, P12, P22, cost, lam, c, phi2, y, rho,
     model that was best *before* this sample (``best``), the one the caller predicted with.
     """
     n = t2.shape[0]
-    # three passes with the floats of one pass per model: the regressors (a libm call
-    # each), the RLS arithmetic (no call, no branch: the compiler overlaps the models'
-    # divisions, which a call in the same loop body prevents), the smallest cost
     for i in range(n):
-        phi1[i] = c * phi1[i] + (1.0 - c) * (1.0 - math.exp(-t2[i] * lam))
+        phi1[i] = c * phi1[i] + (1.0 - c) * (1.0 - exp_poly(-t2[i] * lam))
     e_best = y - (th1[best] * phi1[best] + th3[best] * phi2)
+    inv_rho = 1.0 / rho
+    over = False
     for i in range(n):
         p1 = phi1[i]
         e = y - (th1[i] * p1 + th3[i] * phi2)
         a1 = P11[i] * p1 + P12[i] * phi2
         a2 = P12[i] * p1 + P22[i] * phi2
-        den = rho + p1 * a1 + phi2 * a2
-        k1 = a1 / den
-        k2 = a2 / den
+        g = 1.0 / (rho + p1 * a1 + phi2 * a2)
+        k1 = a1 * g
+        k2 = a2 * g
         th1[i] += k1 * e
         th3[i] += k2 * e
-        q11 = (P11[i] - k1 * a1) / rho
-        q12 = (P12[i] - k1 * a2) / rho
-        q22 = (P22[i] - k2 * a2) / rho
-        tr = q11 + q22
-        over = tr > trace_max
-        s = trace_max / tr if over else 1.0
-        P11[i] = q11 * s if over else q11
-        P12[i] = q12 * s if over else q12
-        P22[i] = q22 * s if over else q22
+        q11 = (P11[i] - k1 * a1) * inv_rho
+        q22 = (P22[i] - k2 * a2) * inv_rho
+        P11[i] = q11
+        P12[i] = (P12[i] - k1 * a2) * inv_rho
+        P22[i] = q22
+        over |= q11 + q22 > trace_max
         cost[i] = rho * cost[i] + e * e
+    if over:                       # rare: the data leave a direction unexcited
+        for i in range(n):
+            tr = P11[i] + P22[i]
+            if tr > trace_max:
+                s = trace_max / tr
+                P11[i] *= s
+                P12[i] *= s
+                P22[i] *= s
     new_best = 0
     low = math.inf
     for i in range(n):
