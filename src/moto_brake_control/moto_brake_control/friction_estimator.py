@@ -51,6 +51,7 @@ the fork dive); the estimator assumes the nominal J, r, tau, sigma, m, h, l_f, l
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -225,8 +226,18 @@ def friction_params(config: EstimationConfig, wheel: str, vehicle, dt: float) ->
 def friction_bank(config: EstimationConfig) -> np.ndarray:
     """``bank`` of :func:`friction_step`: row ``B_T2`` the geometric theta2 grid."""
     bank = np.zeros((B_ROWS, config.theta2_count))
-    bank[B_T2] = np.geomspace(config.theta2_min, config.theta2_max, config.theta2_count)
+    bank[B_T2] = _theta2_grid(float(config.theta2_min), float(config.theta2_max),
+                              int(config.theta2_count))
     return bank
+
+
+@lru_cache(maxsize=16)
+def _theta2_grid(lo: float, hi: float, n: int) -> np.ndarray:
+    """The geometric grid, computed once per (lo, hi, n) (``geomspace`` costs more than
+    a batch case's other set-up of the bank); read-only, copied into each bank."""
+    grid = np.geomspace(lo, hi, n)
+    grid.flags.writeable = False
+    return grid
 
 
 @njit

@@ -211,7 +211,7 @@ def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
         ist[NEV] = 0          # the offline record keeps no event list
         model_advance(n_sub, hs, eh, e1, Tcf, Tcr, dbuf, y, ist, ev, P, starts)
         k += 1
-        if not np.isfinite(y[:15]).all():
+        if not _finite(y, 15):
             status = STATUS_STATE_NOT_FINITE
             break
         j = jst[0]
@@ -229,6 +229,15 @@ def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
     tprev[0] = Tprev_f
     tprev[1] = Tprev_r
     return k, status
+
+
+@njit
+def _finite(y, n):
+    """``np.isfinite(y[:n]).all()`` without the temporary array (one per sample)."""
+    for i in range(n):
+        if not math.isfinite(y[i]):
+            return False
+    return True
 
 
 def no_guard() -> tuple:
