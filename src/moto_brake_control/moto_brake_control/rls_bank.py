@@ -22,8 +22,7 @@ LN2_LO = 1.90821492927058770002e-10
 INV_LN2 = 1.44269504088896338700e+00
 EXP_LO, EXP_HI = -708.0, 709.0          # 2^k stays a normal float
 POW2 = 2.0 ** np.arange(-1022.0, 1024.0)
-(F0, F1, F2, F3, F4, F5, F6, F7, F8, F9, F10, F11, F12,
- F13) = (1.0 / math.factorial(n) for n in range(14))
+TAYLOR = tuple(1.0 / math.factorial(n) for n in range(13, -1, -1))   # 1/13!, ..., 1/0!
 
 
 @njit(error_model="numpy")
@@ -34,19 +33,9 @@ def exp_poly(x):
     xc = min(max(x, EXP_LO), EXP_HI)
     k = math.floor(xc * INV_LN2 + 0.5)
     r = (xc - k * LN2_HI) - k * LN2_LO
-    p = F13 * r + F12
-    p = p * r + F11
-    p = p * r + F10
-    p = p * r + F9
-    p = p * r + F8
-    p = p * r + F7
-    p = p * r + F6
-    p = p * r + F5
-    p = p * r + F4
-    p = p * r + F3
-    p = p * r + F2
-    p = p * r + F1
-    p = p * r + F0
+    p = 0.0
+    for f in TAYLOR:              # Horner
+        p = p * r + f
     e = p * POW2[k + 1022]
     return math.inf if x > EXP_HI else e
 
