@@ -75,6 +75,8 @@ class BaselineController:
         self.release = 1.0 if config.cutout_mode == "release" else 0.0
         self.release_step = config.release_rate * self.dt
         self.c_mean = handback_coefficient(config.handback_time, self.dt)
+        self.keep = 1.0 - config.handback_margin
+        self.deep_slip = config.handback_slip
 
     def retune(self, config: ControllerConfig, validate: bool = True) -> None:
         """New parameters from the next sample on (a live ``set_parameters``); the state
@@ -137,7 +139,8 @@ class BaselineController:
         entering = self.mode == MODE_ACTIVE
         self.mode, self.phase, self.invalid_t = MODE_CUTOUT, PHASE_CUTOUT, 0.0
         self._T = min(handback_torque(entering, self._T, self.mean, rider, self.release,
-                                      self.release_step), self.T_max)
+                                      self.release_step, self.keep, lam > self.deep_slip,
+                                      self.c_mean), self.T_max)
         return ControlOutput(self._T, lam, lam - sp, 0.0, 0.0, 1.0, 0.0, self.region,
                              PHASE_CUTOUT, MODE_CUTOUT, 0, 0.0, self.region_switches, sp)
 

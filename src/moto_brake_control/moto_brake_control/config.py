@@ -115,6 +115,14 @@ class ControllerConfig:
                                 "N m/s", lo=1.0, hi=1e6)
     handback_time: float = param(0.1, "hold: the cut-out hands back the torque mean over "
                                  "about this time", "s", lo=0.0, hi=10.0)
+    handback_margin: float = param(0.0, "hold: the torque handed back is the recent mean "
+                                   "reduced by this fraction (the mean of slip control is "
+                                   "about the road's limit: held, any excess locks)",
+                                   lo=0.0, hi=0.9)
+    handback_slip: float = param(1.0, "hold: while the slip exceeds this below the cut-out, "
+                                 "the held torque falls with time constant handback_time "
+                                 "(the wheel heads for a lock); 1 = off", lo=0.0, hi=1.0,
+                                 lo_open=True)
     setpoint_step: float = param(0.005, "|set-point change| per sample treated as a step",
                                  lo=0.0, hi=1.0)
     invalid_hold_time: float = param(0.05, "hold time on invalid input before the fail-safe "

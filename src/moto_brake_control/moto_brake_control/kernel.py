@@ -33,8 +33,8 @@ PARTITION_NONE, PARTITION_SPEED, PARTITION_BOX = 0, 1, 2
 # cp: parameters
 (C_TMAX, C_R, C_DT, C_KIND, C_NREG, C_HYST, C_OB1, C_OB2, C_BOX_OUTER, C_G0, C_G1, C_G11,
  C_G21, C_F10, C_F1Z1, C_F1Z2, C_NU, C_ETA, C_PI, C_VOFF, C_VON, C_RELEASE, C_RELSTEP,
- C_STEPTHR, C_HOLD, C_HANDBACK) = range(26)
-C_V = 26                        # V_i, MAX_REGIONS entries
+ C_STEPTHR, C_HOLD, C_HANDBACK, C_HANDBACK_KEEP, C_HANDBACK_SLIP) = range(28)
+C_V = 28                        # V_i, MAX_REGIONS entries
 C_ALPHA = C_V + MAX_REGIONS     # alpha*_i
 C_LIM1 = C_ALPHA + MAX_REGIONS  # speed thresholds, or the boxes' z1 limits
 C_LIM2 = C_LIM1 + MAX_REGIONS   # the boxes' z2 limits
@@ -42,8 +42,8 @@ C_SIZE = C_LIM2 + MAX_REGIONS
 # cs: state between samples
 (S_T, S_MODE, S_PHASE, S_REGION, S_SWITCHES, S_LAST_SP, S_INVALID_T, S_ZETA, S_NU1, S_Z2,
  S_DIFF_INIT, S_ZMAX, S_LAST_SIGN, S_EXT_COUNT, S_O_Z10, S_O_FIRST, S_O_VM, S_O_BETA,
- S_O_Z1M, S_BAND_LAST, S_TMEAN, S_RIDER) = range(22)
-S_SIZE = 22
+ S_O_Z1M, S_BAND_LAST, S_TMEAN, S_RIDER, S_HELD) = range(23)
+S_SIZE = 23
 # out: the ControlOutput fields in their order
 (O_TORQUE, O_SLIP, O_S, O_S_DOT, O_ZMAX, O_ALPHA, O_V, O_REGION, O_PHASE, O_MODE, O_FLAGS,
  O_RATE, O_SWITCHES, O_SETPOINT) = range(14)
@@ -86,6 +86,8 @@ def params(config, wheel: str, dt: float, wheel_radius: float) -> np.ndarray:
     cp[C_STEPTHR] = config.setpoint_step
     cp[C_HOLD] = config.invalid_hold_time
     cp[C_HANDBACK] = handback_coefficient(config.handback_time, dt)
+    cp[C_HANDBACK_KEEP] = 1.0 - config.handback_margin
+    cp[C_HANDBACK_SLIP] = config.handback_slip
     return cp
 
 
@@ -108,15 +110,28 @@ def rider_limit(torque, rider):
 
 
 @njit
-def handback_torque(entering, held, mean, rider, release, release_step):
+def handback_torque(entering, held, mean, rider, release, release_step, keep, deep, decay):
     """Torque below the cut-out speed: the rider's demand where there is one; else, on
-    entering, the recent mean (never one sample of the limit cycle), then held - or ramped
-    to 0 by ``release_step`` per sample with ``cutout_mode = release``."""
+    entering, ``keep`` (= 1 - ``handback_margin``) x the recent mean (never one sample of
+    the limit cycle), then held - or ramped to 0 by ``release_step`` per sample with
+    ``cutout_mode = release``. While the wheel slips ``deep`` (slip beyond
+    ``handback_slip``) the held torque falls by the weight ``decay`` per sample (time
+    constant ``handback_time``), and stays where the wheel recovers.
+
+    Why: slip control holds the wheel at the road's largest force, so the mean of its
+    limit cycle is about the most the road carries (more while the wheel was losing
+    speed, as it does on ice at low speed). Held constant, any excess - noise, a speed
+    estimate that reads low and cuts out early, a road without a peak (ice: mu
+    saturates) - decelerates the wheel slowly into a lock; the margin and the decay
+    while it slips deep leave it on the rising side of the curve, with a torque > 0
+    (the bike still stops)."""
     if rider == rider:
         return max(rider, 0.0)
     if release != 0.0:
         return max(0.0, held - release_step)
-    return mean if entering else held
+    if entering:
+        return keep * mean
+    return held - decay * held if deep else held
 
 
 def initial_state() -> np.ndarray:
@@ -135,6 +150,7 @@ def reset(cs, torque, T_max):
     The outer law's memory is left as it is (it is entered afresh before it is used)."""
     cs[S_T] = min(max(torque, 0.0), T_max)
     cs[S_TMEAN] = cs[S_T]
+    cs[S_HELD] = cs[S_T]
     cs[S_MODE] = MODE_IDLE
     cs[S_PHASE] = PHASE_IDLE
     cs[S_REGION] = 0
@@ -306,8 +322,15 @@ def _cutout(cp, cs, lam, s, setpoint, out):
     cs[S_MODE] = MODE_CUTOUT
     cs[S_PHASE] = PHASE_CUTOUT
     cs[S_INVALID_T] = 0.0
-    cs[S_T] = min(handback_torque(entering, cs[S_T], cs[S_TMEAN], cs[S_RIDER], cp[C_RELEASE],
-                                  cp[C_RELSTEP]), cp[C_TMAX])
+    # the held torque is the cut-out's own (S_HELD): the estimators' caps of the active
+    # law (mu-drop cut, deep-slip dump) act on S_T and would turn the hold into samples
+    # of a friction fit at walking pace
+    held = cs[S_T] if cp[C_RELEASE] != 0.0 else cs[S_HELD]
+    cs[S_HELD] = min(max(handback_torque(entering, held, cs[S_TMEAN], cs[S_RIDER],
+                                         cp[C_RELEASE], cp[C_RELSTEP], cp[C_HANDBACK_KEEP],
+                                         lam > cp[C_HANDBACK_SLIP], cp[C_HANDBACK]), 0.0),
+                     cp[C_TMAX])
+    cs[S_T] = cs[S_HELD]
     _emit(out, cs[S_T], lam, s, 0.0, cs[S_ZMAX], 1.0, 0.0, cs[S_REGION], PHASE_CUTOUT,
           MODE_CUTOUT, 0, 0.0, cs[S_SWITCHES], setpoint)
 
@@ -320,6 +343,7 @@ def _failsafe(cp, cs, w, v, setpoint, valid, out):
     cs[S_INVALID_T] += cp[C_DT]
     if cs[S_INVALID_T] > cp[C_HOLD]:
         cs[S_T] = max(0.0, cs[S_T] - cp[C_RELSTEP])
+    cs[S_HELD] = cs[S_T]      # a cut-out after the fail-safe holds what it left
     # leaving fail-safe re-activates through the activation (v above v_on) or cut-out
     if int(cs[S_MODE]) != MODE_CUTOUT:
         cs[S_MODE] = MODE_FAILSAFE
