@@ -89,6 +89,7 @@ class BaselineController:
     def reset(self, torque: float = 0.0) -> None:
         self._T = min(max(float(torque), 0.0), self.T_max)
         self.mean = self._T
+        self.handed = self._T
         self.mode = MODE_IDLE
         self.phase = PHASE_IDLE
         self.invalid_t = 0.0
@@ -140,7 +141,9 @@ class BaselineController:
         self.mode, self.phase, self.invalid_t = MODE_CUTOUT, PHASE_CUTOUT, 0.0
         self._T = min(handback_torque(entering, self._T, self.mean, rider, self.release,
                                       self.release_step, self.keep, lam > self.deep_slip,
-                                      self.c_mean), self.T_max)
+                                      self.c_mean, self.handed), self.T_max)
+        if entering:
+            self.handed = self._T
         return ControlOutput(self._T, lam, lam - sp, 0.0, 0.0, 1.0, 0.0, self.region,
                              PHASE_CUTOUT, MODE_CUTOUT, 0, 0.0, self.region_switches, sp)
 
@@ -151,6 +154,7 @@ class BaselineController:
         self.invalid_t += self.dt
         if self.invalid_t > self.config.invalid_hold_time:
             self._T = max(0.0, self._T - self.release_step)
+        self.handed = self._T     # a cut-out after the fail-safe holds what it left
         if self.mode != MODE_CUTOUT:
             self.mode, self.phase = MODE_FAILSAFE, PHASE_FAILSAFE
         return ControlOutput(self._T, math.nan, math.nan, 0.0, 0.0, 1.0, 0.0, self.region,

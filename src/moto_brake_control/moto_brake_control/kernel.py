@@ -28,6 +28,10 @@ PHASE_IDLE, PHASE_INIT, PHASE_OUTER, PHASE_SOSM, PHASE_CUTOUT, PHASE_FAILSAFE = 
 FAULT_NONE, FAULT_STALE, FAULT_INVALID, FAULT_NAN, FAULT_SATURATED = 0, 1, 2, 4, 8
 V_EPS = 0.1  # m/s: below this slip is reported as 0 (never used for control: cut-out is higher)
 MAX_REGIONS = 16
+# the deep-slip decay of the hold never takes it below this fraction of the torque handed
+# back: the wheel's slip at walking pace is mostly its speed noise and the lock of the
+# last metres, and a hold decayed to 0 leaves the bike rolling (no rolling resistance)
+HANDBACK_FLOOR = 0.5
 PARTITION_NONE, PARTITION_SPEED, PARTITION_BOX = 0, 1, 2
 
 # cp: parameters
@@ -42,8 +46,8 @@ C_SIZE = C_LIM2 + MAX_REGIONS
 # cs: state between samples
 (S_T, S_MODE, S_PHASE, S_REGION, S_SWITCHES, S_LAST_SP, S_INVALID_T, S_ZETA, S_NU1, S_Z2,
  S_DIFF_INIT, S_ZMAX, S_LAST_SIGN, S_EXT_COUNT, S_O_Z10, S_O_FIRST, S_O_VM, S_O_BETA,
- S_O_Z1M, S_BAND_LAST, S_TMEAN, S_RIDER, S_HELD) = range(23)
-S_SIZE = 23
+ S_O_Z1M, S_BAND_LAST, S_TMEAN, S_RIDER, S_HELD, S_HANDED) = range(24)
+S_SIZE = 24
 # out: the ControlOutput fields in their order
 (O_TORQUE, O_SLIP, O_S, O_S_DOT, O_ZMAX, O_ALPHA, O_V, O_REGION, O_PHASE, O_MODE, O_FLAGS,
  O_RATE, O_SWITCHES, O_SETPOINT) = range(14)
@@ -110,13 +114,15 @@ def rider_limit(torque, rider):
 
 
 @njit
-def handback_torque(entering, held, mean, rider, release, release_step, keep, deep, decay):
+def handback_torque(entering, held, mean, rider, release, release_step, keep, deep, decay,
+                    handed):
     """Torque below the cut-out speed: the rider's demand where there is one; else, on
     entering, ``keep`` (= 1 - ``handback_margin``) x the recent mean (never one sample of
     the limit cycle), then held - or ramped to 0 by ``release_step`` per sample with
     ``cutout_mode = release``. While the wheel slips ``deep`` (slip beyond
     ``handback_slip``) the held torque falls by the weight ``decay`` per sample (time
-    constant ``handback_time``), and stays where the wheel recovers.
+    constant ``handback_time``) towards ``HANDBACK_FLOOR`` x ``handed`` (the torque
+    handed back), and stays where the wheel recovers.
 
     Why: slip control holds the wheel at the road's largest force, so the mean of its
     limit cycle is about the most the road carries (more while the wheel was losing
@@ -131,7 +137,7 @@ def handback_torque(entering, held, mean, rider, release, release_step, keep, de
         return max(0.0, held - release_step)
     if entering:
         return keep * mean
-    return held - decay * held if deep else held
+    return held - decay * (held - HANDBACK_FLOOR * handed) if deep else held
 
 
 def initial_state() -> np.ndarray:
@@ -151,6 +157,7 @@ def reset(cs, torque, T_max):
     cs[S_T] = min(max(torque, 0.0), T_max)
     cs[S_TMEAN] = cs[S_T]
     cs[S_HELD] = cs[S_T]
+    cs[S_HANDED] = cs[S_T]
     cs[S_MODE] = MODE_IDLE
     cs[S_PHASE] = PHASE_IDLE
     cs[S_REGION] = 0
@@ -328,8 +335,11 @@ def _cutout(cp, cs, lam, s, setpoint, out):
     held = cs[S_T] if cp[C_RELEASE] != 0.0 else cs[S_HELD]
     cs[S_HELD] = min(max(handback_torque(entering, held, cs[S_TMEAN], cs[S_RIDER],
                                          cp[C_RELEASE], cp[C_RELSTEP], cp[C_HANDBACK_KEEP],
-                                         lam > cp[C_HANDBACK_SLIP], cp[C_HANDBACK]), 0.0),
+                                         lam > cp[C_HANDBACK_SLIP], cp[C_HANDBACK],
+                                         cs[S_HANDED]), 0.0),
                      cp[C_TMAX])
+    if entering:
+        cs[S_HANDED] = cs[S_HELD]
     cs[S_T] = cs[S_HELD]
     _emit(out, cs[S_T], lam, s, 0.0, cs[S_ZMAX], 1.0, 0.0, cs[S_REGION], PHASE_CUTOUT,
           MODE_CUTOUT, 0, 0.0, cs[S_SWITCHES], setpoint)
@@ -344,6 +354,7 @@ def _failsafe(cp, cs, w, v, setpoint, valid, out):
     if cs[S_INVALID_T] > cp[C_HOLD]:
         cs[S_T] = max(0.0, cs[S_T] - cp[C_RELSTEP])
     cs[S_HELD] = cs[S_T]      # a cut-out after the fail-safe holds what it left
+    cs[S_HANDED] = cs[S_T]
     # leaving fail-safe re-activates through the activation (v above v_on) or cut-out
     if int(cs[S_MODE]) != MODE_CUTOUT:
         cs[S_MODE] = MODE_FAILSAFE

@@ -6,6 +6,7 @@ import pytest
 
 from moto_brake_control.config import load_controller_config
 from moto_brake_control.controller import MODE_ACTIVE, MODE_CUTOUT, SlipController
+from moto_brake_control.kernel import HANDBACK_FLOOR
 
 R = 0.3
 
@@ -32,13 +33,20 @@ def test_hand_back_is_the_mean_less_the_margin_and_falls_only_while_the_slip_is_
     # the estimators' caps of the active law (mu-drop cut) do not reach the hold
     c.T = -500.0
     assert c.step(w_for(2.8, 0.05), 2.8, 0.1).torque == held.torque
-    # the wheel heads for a lock: the torque falls with time constant handback_time ...
+    # the wheel heads for a lock: the torque falls with time constant handback_time
+    # towards half the torque handed back ...
+    floor = HANDBACK_FLOOR * held.torque
     outs = [c.step(w_for(2.7, 0.8), 2.7, 0.1) for _ in range(100)]
-    assert outs[-1].torque == pytest.approx(held.torque * math.exp(-1.0), rel=0.01)
+    assert outs[-1].torque == pytest.approx(floor + (held.torque - floor) * math.exp(-1.0),
+                                            rel=0.01)
     assert all(b.torque < a.torque for a, b in zip(outs, outs[1:]))
-    # ... and stays where the wheel recovered (> 0: the bike still stops)
+    # ... and stays where the wheel recovered
     after = [c.step(w_for(2.5, 0.02), 2.5, 0.1).torque for _ in range(50)]
-    assert after == [outs[-1].torque] * 50 and after[0] > 0.0
+    assert after == [outs[-1].torque] * 50
+    # a wheel that never recovers (speed noise at walking pace, the last metres' lock)
+    # leaves the floor: the bike still stops
+    last = [c.step(0.0, 1.0, 0.1).torque for _ in range(3000)][-1]
+    assert last == pytest.approx(floor, rel=1e-6) and last > 0.0
 
 
 def test_defaults_hold_the_plain_mean():

@@ -21,8 +21,8 @@
     cutout_speed: 3.0
     cutout_hysteresis: 1.0
     cutout_mode: hold
-    handback_margin: 0.2   # hold 0.8 x the recent mean below the cut-out (the mean sits at the road's limit: held, it locks on ice)
-    handback_slip: 0.5     # and lower it (time constant handback_time) while the slip exceeds 0.5
+    handback_margin: 0.1   # hold 0.9 x the recent mean below the cut-out (the mean sits at the road's limit: held, it locks on ice)
+    handback_slip: 0.5     # and lower it (time constant handback_time, to half the torque handed back at most) while the slip exceeds 0.5
     release_rate: 4000.0
     setpoint_step: 0.005
     invalid_hold_time: 0.05
