@@ -146,7 +146,14 @@ def wheel_step(fp, fs, bank, fo, pp, ps, wp, ws, w, valid, v_hat, a_hat, T_cmd_p
         # is more than PREFILL_BAND below lambda*, i.e. the search ramp is waiting for
         # the torque (the law's own rate V takes 0.3-0.5 s to a flat curve's peak
         # torque); the slip controller alone once the search has ended
-        slip = fo[FO_SLIP] if fo[FO_UPDATED] != 0.0 else 0.0
+        # the fitted slip; without a fit this sample (an unloaded rear, whose fit is
+        # skipped) the measured one - 0 there pushed a locked rear to T_max
+        if fo[FO_UPDATED] != 0.0:
+            slip = fo[FO_SLIP]
+        elif valid and v_hat > 0.0 and math.isfinite(w):
+            slip = (v_hat - w * fp[FP_R]) / v_hat
+        else:
+            slip = 0.0
         if ps[PS_JUMPS] != 0.0 or ps[PS_PHASE] == TRACK:
             ws[WS_APPLYING] = 0.0
         elif active and slip < sp - PREFILL_BAND:

@@ -49,3 +49,15 @@ def test_prefill_pushes_whenever_the_search_waits_for_the_torque():
     assert all(o.torque_boost == 0.0 for o in at[1:])
     again = _steps(wheel, r, [0.0] * 3)
     assert again[-1].torque_boost == boost and wheel.policy.phase == 0   # still the first search
+
+
+def test_prefill_never_pushes_a_wheel_already_slipping_without_a_fit():
+    """The pre-fill compares the slip with lambda*: without a friction fit this sample (a
+    locked or unloaded wheel, whose fit is skipped) the measured slip, not 0 - that
+    pushed a locked rear to T_max."""
+    wheel, r = _wheel()
+    free = _steps(wheel, r, [0.0] * 5)
+    assert free[-1].torque_boost > 0.0                                      # the apply
+    locked = _steps(wheel, r, [1.0] * 20)
+    assert all(not o.friction.updated for o in locked)
+    assert all(o.torque_boost == 0.0 for o in locked)
