@@ -12,6 +12,7 @@ from moto_brake_msgs.msg import (ObserverProgress, SimulatorStatus, VehicleSpeed
 from moto_brake_ros.qos import control_qos, progress_qos, status_qos
 from moto_brake_ros.testing import spin_until
 
+NS = "/progress_test"
 SENSORS = (("wheel_speeds", WheelSpeeds, 0), ("vehicle_speed", VehicleSpeed, 0),
            ("vehicle_state", VehicleState, 1))
 
@@ -19,8 +20,9 @@ SENSORS = (("wheel_speeds", WheelSpeeds, 0), ("vehicle_speed", VehicleSpeed, 0),
 def test_the_report_waits_for_the_per_sample_topics_not_only_the_status(rclpy_context,
                                                                         tmp_path):
     executor = EventsExecutor(context=rclpy_context)
-    recorder_node = Node("recorder", namespace="/moto", context=rclpy_context)
-    sim = Node("simulator", namespace="/moto", context=rclpy_context)
+    # a namespace of its own: the session's later tests record /moto
+    recorder_node = Node("recorder", namespace=NS, context=rclpy_context)
+    sim = Node("simulator", namespace=NS, context=rclpy_context)
     for node in (recorder_node, sim):
         executor.add_node(node)
     writer = SplitBagWriter(tmp_path / "bag")
@@ -32,8 +34,8 @@ def test_the_report_waits_for_the_per_sample_topics_not_only_the_status(rclpy_co
         reports: list[int] = []
         sim.create_subscription(ObserverProgress, "observer_progress",
                                 lambda m: reports.append(m.sample), progress_qos())
-        recorder = Recorder(recorder_node, writer, TopicSelection(namespace="/moto"), 0.0)
-        topics = [f"/moto/{name}" for name, _, _ in SENSORS] + ["/moto/status"]
+        recorder = Recorder(recorder_node, writer, TopicSelection(namespace=NS), 0.0)
+        topics = [f"{NS}/{name}" for name, _, _ in SENSORS] + [f"{NS}/status"]
         spin_until(executor, lambda: all(t in recorder.subscriptions for t in topics) and
                    all(p.get_subscription_count() for p in [*pubs.values(), status_pub]),
                    30, "the recorder's subscriptions")
@@ -45,7 +47,7 @@ def test_the_report_waits_for_the_per_sample_topics_not_only_the_status(rclpy_co
                     pubs[name].publish(cls(sample=k))
 
         def taken(n: int) -> bool:
-            return all(recorder.counts[f"/moto/{name}"] >= n + extra
+            return all(recorder.counts[f"{NS}/{name}"] >= n + extra
                        for name, _, extra in SENSORS)
 
         publish(0, 50)
@@ -58,4 +60,6 @@ def test_the_report_waits_for_the_per_sample_topics_not_only_the_status(rclpy_co
         assert reports == sorted(reports) and max(reports) == 100
     finally:
         executor.shutdown(timeout_sec=1.0)
+        for node in (recorder_node, sim):
+            node.destroy_node()
         writer.close()
