@@ -40,5 +40,19 @@
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
+    <!-- Every writer heartbeats every 50 ms (Fast DDS: 3 s). A reliable reader that lost a
+         sample (a shared-memory queue full while its process wrote a bag file) holds the
+         later ones until the writer's next heartbeat lets it ask for the lost one again.
+         A 1 kHz writer piggybacks heartbeats on its data, but a slow one (/clock every
+         10 ms, a set-point a few times a run) left a recorder without its last 3 s: the
+         run was over and the simulator gone before the repair. -->
+    <data_writer profile_name="moto_brake_writer" is_default_profile="true">
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
   </profiles>
 </dds>

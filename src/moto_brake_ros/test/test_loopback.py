@@ -82,3 +82,15 @@ def test_a_node_listens_on_loopback_only(rclpy_context, executor):
     finally:
         proc.terminate()
         proc.wait(10)
+
+
+def test_fast_dds_takes_the_whole_profile():
+    """Fast DDS reports a profile it cannot parse (a misspelt tag) and goes on without it:
+    the writer heartbeat period would silently be its default 3 s again."""
+    env = ros_env.child_environment()
+    probe = "import rclpy; rclpy.init(); n = rclpy.create_node('profile_probe'); " \
+            "from std_msgs.msg import String; n.create_publisher(String, 'profile_probe', 10)"
+    out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert "XMLPARSER" not in out.stdout + out.stderr, out.stdout + out.stderr
