@@ -183,10 +183,11 @@ class Player:
         wall0 = time.monotonic()
         next_clock = wall0
 
-        def publish_clock(wall: float) -> None:
-            bag_ns = self.start_ns + int((wall - wall0) * rate * 1e9)
+        def publish_clock(bag_ns: int) -> None:
             clock_msg.clock.sec, clock_msg.clock.nanosec = divmod(bag_ns, 1_000_000_000)
             self.clock_publisher.publish(clock_msg)
+
+        last_ns = None  # the time stamp of the last message played
 
         messages = read_raw(self.options.bag, list(self.publishers), start_ns=self.window_ns,
                             partial=self.options.partial)
@@ -204,7 +205,7 @@ class Player:
                     return False
                 now = time.monotonic()
                 if clock_period is not None and next_clock <= min(now, due):
-                    publish_clock(next_clock)
+                    publish_clock(self.start_ns + int((next_clock - wall0) * rate * 1e9))
                     next_clock += clock_period
                     continue
                 wake = due if clock_period is None else min(due, next_clock)
@@ -213,8 +214,11 @@ class Player:
                 time.sleep(min(wake - now, 0.05))
             self.publishers[msg.topic].publish(msg.data)
             self.published += 1
-        if self.clock_publisher is not None:
-            publish_clock(time.monotonic())  # the time of the end of the bag, as last word
+            last_ns = msg.timestamp_ns
+        if self.clock_publisher is not None and last_ns is not None:
+            # the time of the end of the bag, as last word: the last message's stamp, not
+            # the wall time now (on a loaded machine that was 119 ms past the bag's end)
+            publish_clock(last_ns)
         self.passes += 1
         return True
 
