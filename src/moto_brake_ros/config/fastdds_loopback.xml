@@ -1,7 +1,11 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- moto-brake's default Fast DDS profile (Fast DDS 2.14, ROS 2 Jazzy): every participant
-     talks over UDPv4 on the loopback interface and shared memory only, so nothing on the
-     network can reach the nodes. Used when FASTDDS_DEFAULT_PROFILES_FILE and
+     talks over UDPv4 on the loopback interface only, so nothing on the network can reach
+     the nodes. No shared-memory transport: a participant killed with SIGKILL can leave
+     another one's shared-memory reception stopped for good (Fast DDS issue #5469, open
+     for 2.14.3; seen here as a controller that never received another sample after a
+     recorder was killed mid-run). On loopback UDP the latency and lockstep speed of
+     bench/ros_speed.py were the same within the run-to-run spread. Used when FASTDDS_DEFAULT_PROFILES_FILE and
      FASTRTPS_DEFAULT_PROFILES_FILE are both unset (moto_brake_ros.ros_env, env.sh);
      set either to use a profile of your own. docs/ros-interface.md, "Faults". -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -15,10 +19,6 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-      </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>moto_brake_shm</transport_id>
-        <type>SHM</type>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="moto_brake_loopback" is_default_profile="true">
@@ -35,7 +35,6 @@
         </builtin>
         <userTransports>
           <transport_id>moto_brake_udp_loopback</transport_id>
-          <transport_id>moto_brake_shm</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>

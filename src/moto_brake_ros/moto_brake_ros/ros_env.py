@@ -11,7 +11,7 @@ it too.
 - So unless the user names a Fast DDS profile of their own (``FASTRTPS_DEFAULT_PROFILES_FILE``,
   what Fast DDS 2.14 reads, or ``FASTDDS_DEFAULT_PROFILES_FILE``, its 3.x name) or asks for
   a wider range, the project's profile (:data:`LOOPBACK_PROFILE`) is used: UDPv4 on
-  127.0.0.1 and shared memory only, discovery by unicast to 127.0.0.1, and the range
+  127.0.0.1 only (no shared memory), discovery by unicast to 127.0.0.1, and the range
   ``SYSTEM_DEFAULT`` so that rmw applies the profile as it is (with LOCALHOST it would add
   its own transport again). Peers with rmw's LOCALHOST discover these nodes as before.
 """

@@ -1,5 +1,5 @@
 """Loopback by default: the project's Fast DDS profile keeps every socket of a node on
-127.0.0.1 (and shared memory), checked with ``ss`` on a running node process."""
+127.0.0.1, checked with ``ss`` on a running node process."""
 import ipaddress
 import os
 import select
@@ -57,7 +57,7 @@ def _sockets(pid: int) -> list[tuple[str, str]]:
 @pytest.mark.skipif(shutil.which("ss") is None, reason="needs ss (iproute2)")
 def test_a_node_listens_on_loopback_only(rclpy_context, executor):
     """What issue 18 found: sockets on 0.0.0.0 and the external interface despite
-    LOCALHOST. With the profile: 127.0.0.1 / ::1 only (shared memory is no socket)."""
+    LOCALHOST. With the profile: 127.0.0.1 / ::1 only, and no shared memory."""
     from rclpy.node import Node
     from std_msgs.msg import String
 
@@ -79,6 +79,10 @@ def test_a_node_listens_on_loopback_only(rclpy_context, executor):
         assert sockets, "ss shows no socket of the node"
         outside = [(p, a) for p, a in sockets if not ipaddress.ip_address(a).is_loopback]
         assert not outside, f"sockets beyond loopback: {outside}"
+        # no shared-memory transport (a SIGKILLed peer can stop its reception: profile)
+        with open(f"/proc/{proc.pid}/maps") as maps:
+            segments = {line.split()[-1] for line in maps if "/dev/shm/fastrtps" in line}
+        assert not segments, f"shared-memory segments mapped: {sorted(segments)}"
     finally:
         proc.terminate()
         proc.wait(10)
