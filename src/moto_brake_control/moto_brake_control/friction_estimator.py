@@ -279,6 +279,27 @@ def friction_load(fp, a_hat, pitch_acc):
 
 
 @njit
+def jump_beyond(fp, res, mu_p, Fz):
+    """This sample's residual counts towards a jump (step 7).
+
+    ``|res| > max(jump_min, jump_threshold mu_p)``; on a light wheel (below ``LOAD_GATE``
+    of its static load) only a rise counts, ``res`` beyond that bound times
+    ``LOAD_GATE Fz0 / Fz``. The factor: a load error ``dFz`` is a mu error
+    ``mu dFz / Fz``, so the test keeps tolerating the absolute load error it tolerates at
+    ``LOAD_GATE Fz0``. Rises only: a light wheel is a rear braked behind a front on a
+    high-mu road (10-25 % of its static load), so the road change it can meet while
+    light is a rise (a test paused there missed the rear's wet-to-dry jump while the fit
+    learnt the new road); a drop under the front re-loads it first, and while it
+    re-loads the quasi-static load (25) runs ahead of the body's pitch, the measured mu
+    reads far low and the residual falls by more than a jump's worth."""
+    bound = max(fp[FP_JUMP_MIN], fp[FP_JUMP_THR] * max(mu_p, 0.0))
+    light = LOAD_GATE * fp[FP_FZ0]
+    if Fz < light:
+        return res > bound * light / Fz
+    return abs(res) > bound
+
+
+@njit
 def _hold(fo):
     fo[FO_MU] = math.nan
     fo[FO_JUMP] = 0.0
@@ -331,8 +352,8 @@ def friction_step(fp, fs, bank, fo, w, v_hat, a_hat, valid, T_cmd_prev, armed, v
     res = fs[FS_RES] + fp[FP_K_RES] * (e_best - fs[FS_RES])
     fs[FS_RES] = res
     jump = False
-    if armed and abs(pitch_acc) < PITCH_ACC_GATE and Fz > LOAD_GATE * fp[FP_FZ0]:
-        if abs(res) > max(fp[FP_JUMP_MIN], fp[FP_JUMP_THR] * max(mu_p, 0.0)):
+    if armed and abs(pitch_acc) < PITCH_ACC_GATE:
+        if jump_beyond(fp, res, mu_p, Fz):
             fs[FS_OVER] += 1.0
         else:
             fs[FS_OVER] = 0.0
