@@ -34,8 +34,9 @@ commanded at k-1 - never from the simulator's truth:
    the caller arms it (the set-point policy does once its search has ended: during a
    search the fit is not yet meant to predict) and pauses while the pitch acceleration
    exceeds 8 rad/s^2 (a rear wheel touching down: the load estimate is then wrong by
-   more than a jump's worth) or while the wheel carries less than 30 % of its static
-   load (a nearly lifted rear: small load errors are large mu errors).
+   more than a jump's worth); on a wheel carrying less than 30 % of its static load
+   (small load errors are large mu errors there) only a rise counts, against the bound
+   scaled by ``0.3 Fz0 / Fz`` (`jump_beyond`).
 
 The extended braking stiffness (XBS) of Aguado-Rojas, Pasillas-Lepine and Loria
 ("A hybrid controller for ABS based on extended-braking-stiffness estimation", IFAC
@@ -67,8 +68,8 @@ THETA_PRIOR = (1.0, 0.2)
 # [rad/s^2] above this the body is hitting its suspension (rear touch-down after a lift):
 # the load estimate is off by more than a jump's worth, so the jump test pauses
 PITCH_ACC_GATE = 8.0
-# and it needs the wheel to carry a third of its static load: on a nearly lifted rear
-# a few per cent of error in Fz are tens of per cent in mu
+# below this fraction of its static load a wheel is light: a few per cent of error in Fz
+# are tens of per cent in mu, so the jump test widens its bound and watches for rises only
 LOAD_GATE = 0.3
 
 # fp: parameters of `friction_step`
