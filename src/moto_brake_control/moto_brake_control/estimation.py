@@ -34,7 +34,7 @@ from moto_brake_jit import njit
 
 from .estimation_config import EstimationConfig
 from .friction_estimator import (FO_JUMP, FO_MU, FO_RESIDUAL, FO_SAMPLES, FO_SLIP, FO_UPDATED,
-                                 FP_R, FS_T,
+                                 FP_FZ_MIN, FP_R, FS_T,
                                  FrictionEstimate, FrictionEstimator, friction_estimate,
                                  friction_load, friction_restart, friction_step)
 from .setpoint_policy import (PS_PHASE, PS_RESTART_FIT, PS_JUMPS, PS_WAITING, TRACK, AutoSetpoint,
@@ -154,9 +154,15 @@ def wheel_step(fp, fs, bank, fo, pp, ps, wp, ws, w, valid, v_hat, a_hat, T_cmd_p
             slip = (v_hat - w * fp[FP_R]) / v_hat
         else:
             slip = 0.0
+        # and not on a wheel whose estimated load is below the fit's floor (a rear
+        # nearly lifted by the front brake): its fit is skipped, so the search ramp is
+        # not waiting for the torque, and the tyre carries a few tens of N m, which the
+        # boost overshoots within a few samples (the limit cycle it pumps locked the
+        # rear at 3-8 m/s)
         if ps[PS_JUMPS] != 0.0 or ps[PS_PHASE] == TRACK:
             ws[WS_APPLYING] = 0.0
-        elif active and slip < sp - PREFILL_BAND:
+        elif active and slip < sp - PREFILL_BAND \
+                and not friction_load(fp, a_hat, pitch_acc) < fp[FP_FZ_MIN]:
             wo[WO_TORQUE_BOOST] = wp[WP_BOOST_STEP]
     wo[WO_SETPOINT] = sp
     wo[WO_PHASE] = ps[PS_PHASE]
