@@ -67,8 +67,10 @@ WS_SIZE = 4
 # samples in a row before the first cut
 DEEP_FILTER = 5.0
 DEEP_HOLD = 5
-# and only above DEEP_V_FACTOR x the cut-out speed: the slip's noise grows as 1/v, and
-# cuts on it near the cut-out left the hand-back a near-zero torque (the bike crept)
+# below DEEP_V_FACTOR x the cut-out speed the cut is DUMP_FACTOR x the applied torque,
+# not the measured force: a few samples' force reads tens of per cent off there (wheel
+# speed noise through J dw/dt, a small rear load), and cuts on it to ~0 near the cut-out
+# left the hand-back a near-zero torque (the bike crept)
 DEEP_V_FACTOR = 2.0
 WO_SETPOINT, WO_PHASE, WO_TORQUE_LIMIT, WO_TORQUE_BOOST = range(4)
 WO_SIZE = 4
@@ -122,7 +124,7 @@ def wheel_step(fp, fs, bank, fo, pp, ps, wp, ws, w, valid, v_hat, a_hat, T_cmd_p
         # relaxation); while the slip is beyond the threshold and still growing, the
         # torque is cut to 0.8 x what the tyre carries at this sample
         deep = False
-        if active and valid and v_hat > DEEP_V_FACTOR * wp[WP_V_MIN]:
+        if active and valid:
             slip_now = (v_hat - w * fp[FP_R]) / v_hat
             ws[WS_SLIP_LP] += (slip_now - ws[WS_SLIP_LP]) / DEEP_FILTER
             deep = ws[WS_SLIP_LP] > sp + wp[WP_DUMP_SLIP]
@@ -131,10 +133,12 @@ def wheel_step(fp, fs, bank, fo, pp, ps, wp, ws, w, valid, v_hat, a_hat, T_cmd_p
         ws[WS_DEEP_N] = ws[WS_DEEP_N] + 1.0 if deep else 0.0
         if ws[WS_DEEP_N] >= DEEP_HOLD and ws[WS_SLIP_LP] > ws[WS_DEEP]:
             mu = fo[FO_MU]
-            if math.isfinite(mu):
+            if math.isfinite(mu) and v_hat > DEEP_V_FACTOR * wp[WP_V_MIN]:
                 cut = DUMP_FACTOR * fp[FP_R] * friction_load(fp, a_hat, pitch_acc) * mu
             else:
-                cut = DUMP_FACTOR * fs[FS_T]    # no force measured: the applied torque
+                # no force measured, or near the cut-out: the applied torque (a wheel
+                # whose slip grows carries less than it)
+                cut = DUMP_FACTOR * fs[FS_T]
             lim = wo[WO_TORQUE_LIMIT]
             wo[WO_TORQUE_LIMIT] = cut if not lim <= cut else lim
         if ws[WS_DEEP_N] >= DEEP_HOLD:
