@@ -2,6 +2,8 @@
 brake-apply pre-fill of the ``auto`` policy."""
 import math
 
+import pytest
+
 from moto_brake_control.estimation import WheelEstimation
 from moto_brake_control.estimation_config import EstimationConfig
 from moto_brake_sim.params import load_vehicle
@@ -61,3 +63,32 @@ def test_prefill_never_pushes_a_wheel_already_slipping_without_a_fit():
     locked = _steps(wheel, r, [1.0] * 20)
     assert all(not o.friction.updated for o in locked)
     assert all(o.torque_boost == 0.0 for o in locked)
+
+
+def test_prefill_never_pushes_a_rear_below_the_load_floor():
+    """A rear the front brake has nearly lifted (estimated load below the fit's floor,
+    10 % of its static load): no pre-fill, whatever its slip - the tyre carries a few
+    tens of N m, which 8 N m per sample overshoots at once."""
+    veh = load_vehicle()
+    cfg = EstimationConfig(setpoint_policy="auto", prefill_rate=8000.0)
+    rear = WheelEstimation(cfg, "rear", veh, 1e-3)
+    w = V / veh.r_r
+    a_lim = veh.g * veh.l_f / veh.h
+    loaded = [rear.step(w, True, V, -5.0, 100.0, True, math.nan) for _ in range(5)]
+    assert loaded[-1].torque_boost > 0.0
+    unloaded = [rear.step(w, True, V, -0.95 * a_lim, 100.0, True, math.nan)
+                for _ in range(20)]
+    assert rear.friction.load(-0.95 * a_lim) < 0.1 * rear.friction.load(0.0)
+    assert all(o.torque_boost == 0.0 for o in unloaded)
+
+
+def test_deep_slip_dump_near_the_cutout_cuts_to_the_applied_torque():
+    """Below 2 x the cut-out speed the measured force is too noisy to cut to: the dump
+    cuts to 0.8 x the applied torque (the actuator model's, settled at the 500 N m held),
+    down to the cut-out."""
+    wheel, r = _wheel(dump_slip=0.2)
+    v = 5.0                    # between the cut-out (3 m/s) and 2 x the cut-out
+    slips = [0.01] * 200 + [min(1.0, 0.3 + 0.05 * i) for i in range(15)]
+    out = [wheel.step(v * (1.0 - s) / r, True, v, -5.0, 500.0, True, math.nan) for s in slips]
+    cut = [o.torque_limit for o in out if math.isfinite(o.torque_limit)]
+    assert cut and cut == pytest.approx([0.8 * 500.0] * len(cut), rel=1e-5)
