@@ -29,7 +29,9 @@ def _biased_ice(seed: int):
     return base.replace(sensors=sensors, t_max=90.0)
 
 
-@pytest.mark.parametrize("seed", [1, 2])
+# seeds whose plain-mean hand-back locks (with the deep-slip dump acting down to the
+# cut-out the recent mean is lower, and seed 2's no longer does)
+@pytest.mark.parametrize("seed", [1, 3])
 def test_ice_stop_with_a_low_speed_estimate_does_not_lock_at_the_hand_back(seed):
     scenario = _biased_ice(seed)
     abs_cfg = load_controller_config("abs")
