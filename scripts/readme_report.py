@@ -63,7 +63,8 @@ def revision() -> str:
 def campaign_block(results: Path) -> tuple[str, str]:
     """The block of the campaign in ``results`` and its CDF figure
     (``docs/figures/campaign_<name>_cdf.png``)."""
-    from moto_brake_campaign.report import baseline_notes, summarise, summary_table, write_plots
+    from moto_brake_campaign.report import (baseline_notes, missing_figures_note, summarise,
+                                            summary_table, write_plots)
     from moto_brake_campaign.results import read_results
 
     name = json.loads((results / "campaign.json").read_text())["name"]
@@ -71,6 +72,8 @@ def campaign_block(results: Path) -> tuple[str, str]:
     summary = summarise(table, name)
     notes = baseline_notes(summary)
     body = "\n".join(summary_table(summary))
+    for line in missing_figures_note(summary):
+        body += "\n\n" + line
     if notes:
         body += "\n\nWhere S-SOSM does not beat a baseline:\n\n" + "\n".join(notes)
     body += f"\n\n(Written at commit {revision()} from a run of {summary['cases']} cases.)"

@@ -5,8 +5,9 @@ behind it); it never raises: a case whose build or run raises (a `ModelError`, a
 configuration a combination of factors broke) is a row with status ``failed`` and the
 error's first line, one that takes longer than the spec's ``timeout_s`` of wall time is
 ``timed-out``. The row holds every factor (roads as labels, relative vehicle factors as
-the fraction), every figure of `moto_brake_eval.metrics.FIGURE_TYPES`, the status and
-the wall time.
+the fraction), every figure of `figure_types` (`moto_brake_eval.metrics.FIGURE_TYPES` and
+the estimators' figures against the simulator's ground truth,
+`moto_brake_eval.estimation_metrics.GROUND_TRUTH_TYPES`), the status and the wall time.
 """
 from __future__ import annotations
 
@@ -221,10 +222,24 @@ def base_row(case) -> dict:
     return row
 
 
+def figure_types() -> dict:
+    """Every figure column of a row and its type."""
+    from moto_brake_eval.estimation_metrics import GROUND_TRUTH_TYPES
+    from moto_brake_eval.metrics import FIGURE_TYPES
+    return {**FIGURE_TYPES, **GROUND_TRUTH_TYPES}
+
+
+def case_figures(record, vehicle) -> dict:
+    """`metrics.evaluate` of a case's record and its `ground_truth_figures` (the road
+    profile the run ended on, the simulated vehicle)."""
+    from moto_brake_eval.estimation_metrics import ground_truth_figures
+    from moto_brake_eval.metrics import evaluate
+    return {**evaluate(record), **ground_truth_figures(record, record.road_profile, vehicle)}
+
+
 def run_case(case) -> dict:
     """Run one `Case` offline; its result row (never raises)."""
     from moto_brake_eval.closed_loop import run_offline
-    from moto_brake_eval.metrics import FIGURE_TYPES, evaluate
 
     row = base_row(case)
     t0 = time.perf_counter()
@@ -233,7 +248,7 @@ def run_case(case) -> dict:
             with deadline(case.spec.timeout_s):
                 scenario, cfg, vehicle = build(case.spec, case.values, case.block_spec,
                                                case.sensor_seed)
-                figures = evaluate(run_offline(scenario, cfg, vehicle=vehicle))
+                figures = case_figures(run_offline(scenario, cfg, vehicle=vehicle), vehicle)
         except CaseTimeout:
             row["status"] = "timed-out"
             row["message"] = f"wall time over timeout_s = {case.spec.timeout_s:g} s"
@@ -241,7 +256,7 @@ def run_case(case) -> dict:
             row["message"] = _first_line(exc)
         else:
             row["status"] = "ok"
-            row.update({k: figures[k] for k in FIGURE_TYPES})
+            row.update({k: figures[k] for k in figure_types()})
     except CaseTimeout:  # posted just as the case ended
         row["status"] = "timed-out"
         row["message"] = f"wall time over timeout_s = {case.spec.timeout_s:g} s"
@@ -252,7 +267,6 @@ def run_case(case) -> dict:
 def record_case(case):
     """``(record, figures)`` of a case, for ``moto-brake campaign case`` (raises)."""
     from moto_brake_eval.closed_loop import run_offline
-    from moto_brake_eval.metrics import evaluate
     scenario, cfg, vehicle = build(case.spec, case.values, case.block_spec, case.sensor_seed)
     record = run_offline(scenario, cfg, vehicle=vehicle)
-    return record, evaluate(record), (scenario, cfg, vehicle)
+    return record, case_figures(record, vehicle), (scenario, cfg, vehicle)

@@ -17,6 +17,15 @@ JSON instead of vanishing; ``invalid_stop_runs`` counts those. ``lock_runs``: ru
 a lock event (> 20 ms above the cut-out speed), ``lift_runs``: runs with rear lift,
 ``pitch_over_runs``: runs that went over, ``rmse_median``: median front-wheel J_s
 (``rmse_rear_median`` the rear), ``adhesion_utilisation_median`` (UN R78 Annex 3).
+
+The estimators (`moto_brake_eval.estimation_metrics.ground_truth_figures` per case):
+``speed_error_rms_max`` the largest relative RMS error of the speed estimate above the
+cut-out over the ok runs (null: no run estimated the speed); per wheel (``front`` /
+``rear``) ``jump_changes_*`` the runs whose road changed under that wheel,
+``jumps_missed_*`` those of them in which the wheel's estimator never declared a jump
+and ``jump_delay_*_max_s`` the largest detection delay over the others (null: none).
+``figures_missing_runs``: ok runs stored without those figures (results written before
+the columns existed); the report says so instead of showing their figures as absent.
 """
 from __future__ import annotations
 
@@ -50,11 +59,33 @@ def factor_columns(rows: list[dict], figure_names) -> list[str]:
     return [k for k in rows[0] if k not in NON_FACTORS and k not in figure_names]
 
 
+def _finite_max(values) -> float:
+    vals = [v for v in values if v is not None and math.isfinite(v)]
+    return max(vals) if vals else float("nan")
+
+
+def estimation_summary(ok: list[dict]) -> dict:
+    """The estimators' figures of one controller's ok rows (module docstring); a row
+    without the column or with null there was stored before the column existed."""
+    from moto_brake_eval.estimation_metrics import GROUND_TRUTH_TYPES
+    have = [r for r in ok if all(r.get(k) is not None for k in GROUND_TRUTH_TYPES)]
+    out = {"speed_error_rms_max": _finite_max(r["speed_error_rms"] for r in have),
+           "figures_missing_runs": len(ok) - len(have)}
+    for wheel in ("front", "rear"):
+        # NaN: the road did not change under this wheel; inf: changed, never declared
+        delays = [r[f"jump_delay_{wheel}_s"] for r in have]
+        changed = [d for d in delays if not math.isnan(d)]
+        out[f"jump_changes_{wheel}"] = len(changed)
+        out[f"jumps_missed_{wheel}"] = sum(1 for d in changed if math.isinf(d))
+        out[f"jump_delay_{wheel}_max_s"] = _finite_max(changed)
+    return out
+
+
 def summarise(table, name: str = "", worst: int = 10) -> dict:
     """The summary of a results table (`results.read_results`)."""
-    from moto_brake_eval.metrics import FIGURE_TYPES
+    from .case import figure_types
     rows = table.to_pylist()
-    factors = factor_columns(rows, FIGURE_TYPES)
+    factors = factor_columns(rows, figure_types())
     statuses: dict = {}
     for r in rows:
         statuses[r["status"]] = statuses.get(r["status"], 0) + 1
@@ -77,6 +108,7 @@ def summarise(table, name: str = "", worst: int = 10) -> dict:
             "invalid_stop_runs": sum(1 for r in ok if not r["valid_stop"]),
             "rmse_rear_median": _median(r["rmse_rear"] for r in ok),
             "adhesion_utilisation_median": _median(r["adhesion_utilisation"] for r in ok),
+            **estimation_summary(ok),
         }
     ok_rows = [r for r in rows if r["status"] == "ok" and r["distance_ratio"] is not None
                and not math.isnan(r["distance_ratio"])]
@@ -101,17 +133,47 @@ def _num(x, fmt: str = ".3f") -> str:
     return format(x, fmt) if isinstance(x, float) else str(x)
 
 
+def _scaled(x, factor: float, fmt: str) -> str:
+    return _num(x if x is None else x * factor, fmt)
+
+
+def _jump_cells(c: dict) -> tuple[str, str]:
+    """``F 42, R 95`` (largest delay per wheel, ms) and ``F 0/12, R 5/12`` (missed of
+    the runs whose road changed under the wheel); ``-`` without road changes (or in a
+    summary without these figures)."""
+    if not c.get("jump_changes_front", 0) + c.get("jump_changes_rear", 0):
+        return "-", "-"
+    delay = ", ".join(f"{w[0].upper()} {_scaled(c[f'jump_delay_{w}_max_s'], 1e3, '.0f')}"
+                      for w in ("front", "rear"))
+    missed = ", ".join(f"{w[0].upper()} {c[f'jumps_missed_{w}']}/{c[f'jump_changes_{w}']}"
+                       for w in ("front", "rear"))
+    return delay, missed
+
+
 def summary_table(summary: dict) -> list[str]:
     """The per-controller table (Markdown), one line per row."""
     head = ("controller", "runs", "failed", "ratio median", "ratio p95", "ratio max",
-            "lock runs", "lift runs", "pitch-over runs", "J_s median")
+            "lock runs", "lift runs", "pitch-over runs", "J_s median", "v_hat RMS max [%]",
+            "jump delay max [ms]", "jumps missed")
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
     for ctl, c in summary["controllers"].items():
         cells = (ctl, c["runs"], c["failed"], _num(c["distance_ratio_median"]),
                  _num(c["distance_ratio_p95"]), _num(c["distance_ratio_max"]), c["lock_runs"],
-                 c["lift_runs"], c["pitch_over_runs"], _num(c["rmse_median"], ".4f"))
+                 c["lift_runs"], c["pitch_over_runs"], _num(c["rmse_median"], ".4f"),
+                 _scaled(c.get("speed_error_rms_max"), 100.0, ".2f"), *_jump_cells(c))
         lines.append("| " + " | ".join(str(x) for x in cells) + " |")
     return lines
+
+
+def missing_figures_note(summary: dict) -> list[str]:
+    """One line when ok runs of the summary have no estimator figures (stored before
+    the columns existed), else nothing."""
+    n = sum(c.get("figures_missing_runs", 0) for c in summary["controllers"].values())
+    if not n:
+        return []
+    return [f"{n} ok runs were stored without the speed-estimate and jump-delay figures "
+            "(results older than those columns): the v_hat and jump columns leave them out; "
+            "run the campaign into a new --out to have them."]
 
 
 # the figures a baseline is compared on (all: lower is better), with their table names
@@ -170,6 +232,9 @@ def format_summary(summary: dict) -> str:
     lines = summary_table(summary)
     status = ", ".join(f"{k} {v}" for k, v in sorted(summary["status"].items()))
     lines.insert(0, f"campaign {summary['campaign']}: {summary['cases']} cases ({status})\n")
+    note = missing_figures_note(summary)
+    if note:
+        lines += ["", *note]
     if summary["worst"]:
         lines.append(f"\n{len(summary['worst'])} worst cases (distance_ratio):")
         for r in summary["worst"]:
@@ -206,7 +271,7 @@ def write_plots(table, out_dir: str | Path) -> list[Path]:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from moto_brake_eval.metrics import FIGURE_TYPES
+    from .case import figure_types
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rows = [r for r in table.to_pylist() if r["status"] == "ok"]
@@ -264,7 +329,7 @@ def write_plots(table, out_dir: str | Path) -> list[Path]:
         fig.savefig(written[-1], dpi=110, bbox_inches="tight")
         plt.close(fig)
 
-    pert = [k for k in factor_columns(rows, FIGURE_TYPES)
+    pert = [k for k in factor_columns(rows, figure_types())
             if k not in ("controller", "road", "v0_kmh", "setpoint", "seed")
             and all(isinstance(r.get(k), (int, float)) or r.get(k) is None for r in rows)]
     if pert:

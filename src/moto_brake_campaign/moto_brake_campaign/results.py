@@ -26,7 +26,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 from moto_brake_sim.errors import ConfigError
 
-from .case import factor_cell
+from .case import factor_cell, figure_types
 from .spec import CampaignSpec
 
 _ARROW = {float: pa.float64(), int: pa.int64(), bool: pa.bool_(), str: pa.string()}
@@ -53,8 +53,7 @@ def factor_types(spec: CampaignSpec) -> dict:
 
 
 def schema(spec: CampaignSpec) -> pa.Schema:
-    from moto_brake_eval.metrics import FIGURE_TYPES
-    cols = list(BASE_COLUMNS) + list(factor_types(spec).items()) + list(FIGURE_TYPES.items())
+    cols = list(BASE_COLUMNS) + list(factor_types(spec).items()) + list(figure_types().items())
     return pa.schema([pa.field(name, _ARROW[t]) for name, t in cols])
 
 

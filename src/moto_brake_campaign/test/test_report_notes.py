@@ -33,7 +33,8 @@ def test_an_infinite_best_gives_no_margin_and_the_table_shows_inf():
     (note,) = baseline_notes(s)
     assert "ratio p95 4.100 against inf (fs_sosm);" in note
     assert "pitch-over runs 0 against 3 (fs_sosm, by 3)" in note
-    assert summary_table(s)[2] == "| fs_sosm | 10 | 0 | 1.200 | inf | inf | 0 | 0 | 3 | 0.0500 |"
+    assert summary_table(s)[2] == ("| fs_sosm | 10 | 0 | 1.200 | inf | inf | 0 | 0 | 3 | 0.0500 "
+                                   "| - | - | - |")
 
 
 def test_no_baseline_no_note():

@@ -106,6 +106,10 @@ class RunRecord:
     t_end: float = float("nan")
     x_end: float = float("nan")
     v_end: float = float("nan")
+    # the road profile the run ended on, speed-triggered jumps placed where the simulator
+    # put them (`estimation_metrics.jump_delays` against ground truth); None: not known
+    # (a record rebuilt from a bag)
+    road_profile: object = None
 
     def finish(self) -> "RunRecord":
         """Turn the columns into numpy arrays (idempotent)."""
@@ -194,6 +198,7 @@ def run_offline(scenario, controller_config, vehicle=None, roads=None, validate:
     end = sim.state
     rec.t_end, rec.x_end, rec.v_end = end.t, end.x, end.v
     rec.stopped = bool(end.stopped)
+    rec.road_profile = sim.model.road_profile
     return rec.finish()
 
 

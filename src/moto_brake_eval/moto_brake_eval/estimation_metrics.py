@@ -12,7 +12,10 @@ without estimation have NaN / 0 there and give None):
 * `recorded_jump_delays` - the same from the record alone (a bag): the front wheel's road
   changes where the recorded ``mu_peak`` (the peak of the road under the front wheel)
   changes, the rear's one wheelbase of travel later (speed-triggered jumps included);
-* `estimation_figures` - the figures `moto-brake evaluate` adds for a run with estimation.
+* `estimation_figures` - the figures `moto-brake evaluate` adds for a run with estimation;
+* `ground_truth_figures` - the figures a campaign stores per case (`GROUND_TRUTH_TYPES`),
+  the delays from the road profile the run ended on, where "no road change" (NaN) and
+  "changed, never declared" (inf) are told apart.
 """
 from __future__ import annotations
 
@@ -30,13 +33,21 @@ def speed_error_rms(rec) -> float | None:
 
 def jump_delays(rec, road_profile, vehicle) -> dict:
     """``{"front": s | None, "rear": s | None}``."""
+    return _delays(rec, _road_changes(rec, road_profile, vehicle))
+
+
+def _road_changes(rec, road_profile, vehicle) -> dict:
+    """Per wheel, the first sample whose contact point is on another segment of the
+    profile than the run's first sample, or None."""
+    if len(road_profile.segments) < 2:
+        return {"front": None, "rear": None}
     x = np.asarray(rec.x, dtype=float)
     starts = {}
     for wheel, offset in (("front", vehicle.l_f), ("rear", -vehicle.l_r)):
         seg = np.array([road_profile.index_at(p + offset) for p in x])
         change = np.nonzero(np.diff(seg))[0]
         starts[wheel] = int(change[0] + 1) if len(change) else None
-    return _delays(rec, starts)
+    return starts
 
 
 def recorded_jump_delays(rec, wheelbase: float) -> dict:
@@ -83,3 +94,25 @@ def estimation_figures(rec, wheelbase: float) -> dict:
             "speed_error_max_mps": float(np.max(np.abs(v_hat[above] - v[above])))
             if above.any() else None,
             "jump_delay_front_s": delays["front"], "jump_delay_rear_s": delays["rear"]}
+
+
+# the figures of `ground_truth_figures`: the columns a campaign adds to every case
+GROUND_TRUTH_TYPES: dict[str, type] = {"speed_error_rms": float, "jump_delay_front_s": float,
+                                       "jump_delay_rear_s": float}
+
+
+def ground_truth_figures(rec, road_profile, vehicle) -> dict:
+    """``speed_error_rms`` (NaN: no speed estimate) and per wheel ``jump_delay_*_s``
+    from `jump_delays` on ``road_profile`` (the one the run ended on,
+    ``RunRecord.road_profile``) with the simulated ``vehicle``: NaN where the road does
+    not change under that wheel, ``inf`` where it changes and the wheel's estimator
+    never declares a jump (a missed jump is counted, not hidden as "no change")."""
+    rms = speed_error_rms(rec)
+    out = {"speed_error_rms": float("nan") if rms is None else rms}
+    starts = _road_changes(rec, road_profile, vehicle)
+    delays = _delays(rec, starts)
+    for wheel in ("front", "rear"):
+        d = delays[wheel]
+        out[f"jump_delay_{wheel}_s"] = (float("nan") if starts[wheel] is None
+                                        else float("inf") if d is None else d)
+    return out

@@ -139,8 +139,8 @@ def _case(args) -> int:
     except Exception as exc:
         print(f"failed: {type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}")
         return 1
-    from moto_brake_eval.metrics import FIGURE_TYPES
-    for name in FIGURE_TYPES:
+    from moto_brake_campaign.case import figure_types
+    for name in figure_types():
         val = fig[name]
         text = f"{val:.6g}" if isinstance(val, float) and not math.isnan(val) else str(val)
         print(f"{name:26} {text}")
