@@ -59,7 +59,8 @@ import numpy as np
 from moto_brake_jit import njit
 
 from .estimation_config import EstimationConfig
-from .rls_bank import bank_update
+from .rls_bank import (B_COST, B_P11, B_P12, B_P22, B_PHI1, B_ROWS, B_T2, B_TH1,
+                       B_TH3, bank_update)
 
 P0 = 4.0          # prior covariance of (t1, t3) after a (re)start
 TRACE_MAX = 50.0  # covariance-trace limit (bounded forgetting)
@@ -78,8 +79,6 @@ FP_SIZE = 18
 # fs: scalar state (the bank's per-model state is `bank`, rows `B_*`)
 FS_T, FS_W_PREV, FS_V_PREV, FS_PHI2, FS_N, FS_RES, FS_OVER, FS_BEST = range(8)
 FS_SIZE = 8
-B_T2, B_PHI1, B_TH1, B_TH3, B_P11, B_P12, B_P22, B_COST = range(8)
-B_ROWS = 8
 # fo: the FrictionEstimate fields in their order; it is also the estimate held (with
 # mu = NaN, not updated) while the regression pauses
 (FO_MU, FO_SLIP, FO_TH1, FO_TH2, FO_TH3, FO_PEAK_SLIP, FO_PEAK_MU, FO_TARGET, FO_XBS,
@@ -318,9 +317,8 @@ def friction_step(fp, fs, bank, fo, w, v_hat, a_hat, valid, T_cmd_prev, armed, v
     c = math.exp(-dt * v * fp[FP_INV_SIGMA])
     phi2 = c * fs[FS_PHI2] + (1.0 - c) * (-lam)
     fs[FS_PHI2] = phi2
-    best, e_best = bank_update(bank[B_T2], bank[B_PHI1], bank[B_TH1], bank[B_TH3],
-                               bank[B_P11], bank[B_P12], bank[B_P22], bank[B_COST], lam, c,
-                               phi2, y, fp[FP_RHO], TRACE_MAX, int(fs[FS_BEST]))
+    best, e_best = bank_update(bank, lam, c, phi2, y, fp[FP_RHO], TRACE_MAX,
+                               int(fs[FS_BEST]))
     fs[FS_BEST] = best
     fs[FS_N] += 1.0
     t1, t3, t2b = bank[B_TH1, best], bank[B_TH3, best], bank[B_T2, best]

@@ -22,6 +22,10 @@ LN2_LO = 1.90821492927058770002e-10
 INV_LN2 = 1.44269504088896338700e+00
 EXP_LO, EXP_HI = -708.0, 709.0          # 2^k stays a normal float
 POW2 = 2.0 ** np.arange(-1022.0, 1024.0)
+# the bank: one column per model, these rows (theta2, lagged regressor, the parameters,
+# the covariance, the forgetting-weighted cost)
+B_T2, B_PHI1, B_TH1, B_TH3, B_P11, B_P12, B_P22, B_COST = range(8)
+B_ROWS = 8
 TAYLOR = tuple(1.0 / math.factorial(n) for n in range(13, -1, -1))   # 1/13!, ..., 1/0!
 
 
@@ -44,10 +48,12 @@ def exp_poly(x):
 # from being vectorised; no division here can be by zero (den >= rho > 0 for the positive
 # semi-definite P, tr > trace_max > 0 where it divides)
 @njit(error_model="numpy")
-def bank_update(t2, phi1, th1, th3, P11, P12, P22, cost, lam, c, phi2, y, rho,
-                trace_max, best):
-    """Update every model with the sample (lam, y); returns (best model, its a-priori error).
+def bank_update(bank, lam, c, phi2, y, rho, trace_max, best):
+    """Update every model (column of ``bank``, rows ``B_*``) with the sample (lam, y);
+    returns (best model, its a-priori error).
 
+    The rows are indexed in place, not taken as views: a view per row and sample costs an
+    atomic reference count up and down each, more than the arithmetic of a small bank.
     Per model i: regressor ``phi1_i = c phi1_i + (1 - c)(1 - exp(-t2_i lam))`` (the lag
     of the tyre relaxation), ``phi2`` given (already lagged ``-lam``); a-priori error
     ``e = y - th1 phi1 - th3 phi2``; RLS with forgetting ``rho``; the covariance scaled
@@ -55,41 +61,42 @@ def bank_update(t2, phi1, th1, th3, P11, P12, P22, cost, lam, c, phi2, y, rho,
     model is the first one with the smallest cost; the error returned is the one of the
     model that was best *before* this sample (``best``), the one the caller predicted with.
     """
-    n = t2.shape[0]
+    n = bank.shape[1]
     for i in range(n):
-        phi1[i] = c * phi1[i] + (1.0 - c) * (1.0 - exp_poly(-t2[i] * lam))
-    e_best = y - (th1[best] * phi1[best] + th3[best] * phi2)
+        regressor = 1.0 - exp_poly(-bank[B_T2, i] * lam)
+        bank[B_PHI1, i] = c * bank[B_PHI1, i] + (1.0 - c) * regressor
+    e_best = y - (bank[B_TH1, best] * bank[B_PHI1, best] + bank[B_TH3, best] * phi2)
     inv_rho = 1.0 / rho
     over = False
     for i in range(n):
-        p1 = phi1[i]
-        e = y - (th1[i] * p1 + th3[i] * phi2)
-        a1 = P11[i] * p1 + P12[i] * phi2
-        a2 = P12[i] * p1 + P22[i] * phi2
+        p1 = bank[B_PHI1, i]
+        e = y - (bank[B_TH1, i] * p1 + bank[B_TH3, i] * phi2)
+        a1 = bank[B_P11, i] * p1 + bank[B_P12, i] * phi2
+        a2 = bank[B_P12, i] * p1 + bank[B_P22, i] * phi2
         g = 1.0 / (rho + p1 * a1 + phi2 * a2)
         k1 = a1 * g
         k2 = a2 * g
-        th1[i] += k1 * e
-        th3[i] += k2 * e
-        q11 = (P11[i] - k1 * a1) * inv_rho
-        q22 = (P22[i] - k2 * a2) * inv_rho
-        P11[i] = q11
-        P12[i] = (P12[i] - k1 * a2) * inv_rho
-        P22[i] = q22
+        bank[B_TH1, i] += k1 * e
+        bank[B_TH3, i] += k2 * e
+        q11 = (bank[B_P11, i] - k1 * a1) * inv_rho
+        q22 = (bank[B_P22, i] - k2 * a2) * inv_rho
+        bank[B_P11, i] = q11
+        bank[B_P12, i] = (bank[B_P12, i] - k1 * a2) * inv_rho
+        bank[B_P22, i] = q22
         over |= q11 + q22 > trace_max
-        cost[i] = rho * cost[i] + e * e
+        bank[B_COST, i] = rho * bank[B_COST, i] + e * e
     if over:                       # rare: the data leave a direction unexcited
         for i in range(n):
-            tr = P11[i] + P22[i]
+            tr = bank[B_P11, i] + bank[B_P22, i]
             if tr > trace_max:
                 s = trace_max / tr
-                P11[i] *= s
-                P12[i] *= s
-                P22[i] *= s
+                bank[B_P11, i] *= s
+                bank[B_P12, i] *= s
+                bank[B_P22, i] *= s
     new_best = 0
     low = math.inf
     for i in range(n):
-        if cost[i] < low:
-            low = cost[i]
+        if bank[B_COST, i] < low:
+            low = bank[B_COST, i]
             new_best = i
     return new_best, e_best

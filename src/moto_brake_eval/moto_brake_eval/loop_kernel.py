@@ -86,9 +86,13 @@ def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
     meas = np.empty(6)
     imo = np.empty(4)
     so = np.empty(SO_SIZE)
-    wo_f = wheel_f[8]
-    wo_r = wheel_r[8]
-    inoise = imu[5]
+    # the tuples' arrays unpacked once: each item taken from a tuple (or a row view)
+    # inside the loop costs a reference count up and down per sample, atomic operations
+    # that were a quarter of an estimated run's time
+    fp_f, fs_f, bank_f, fo_f, pp_f, ps_f, wp_f, ws_f, wo_f = wheel_f
+    fp_r, fs_r, bank_r, fo_r, pp_r, ps_r, wp_r, ws_r, wo_r = wheel_r
+    ip, iw, iline, ifs, isi, inoise = imu
+    sp_s, ss_s = speed
     last_inoise = inoise.shape[0] - 1
     Tprev_f = tprev[0]
     Tprev_r = tprev[1]
@@ -112,22 +116,21 @@ def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
         valid_v = meas[5] != 0.0
         if estimation != EST_NONE:
             # VehicleState.pitch, pitch_rate, heave_rate of x_k
-            imu_measure(imu[0], imu[1], imu[2], imu[3], imu[4],
-                        inoise[min(k - k0, last_inoise)],
+            imu_measure(ip, iw, iline, ifs, isi, inoise[min(k - k0, last_inoise)],
                         t, dv, (y[6] - y[8]) / wheelbase, (y[7] - y[9]) / wheelbase,
                         (l_r * y[7] + l_f * y[9]) / wheelbase, imo)
-            speed_step(speed[0], speed[1], meas[0], meas[1], meas[3] != 0.0, meas[4] != 0.0,
+            speed_step(sp_s, ss_s, meas[0], meas[1], meas[3] != 0.0, meas[4] != 0.0,
                        imo[0], imo[2], imo[3] != 0.0, imo[1], so)
             if estimation == EST_ESTIMATED_SPEED:
                 v_ctl = so[SO_V]
                 valid_v = math.isfinite(v_ctl)
             active = valid_v and v_ctl > v_cut
-            wheel_step(wheel_f[0], wheel_f[1], wheel_f[2], wheel_f[3], wheel_f[4], wheel_f[5],
-                       wheel_f[6], wheel_f[7], meas[0], meas[3] != 0.0, v_ctl, so[SO_A],
-                       Tprev_f, active, set_f, so[SO_PITCH_ACC], wo_f)
-            wheel_step(wheel_r[0], wheel_r[1], wheel_r[2], wheel_r[3], wheel_r[4], wheel_r[5],
-                       wheel_r[6], wheel_r[7], meas[1], meas[4] != 0.0, v_ctl, so[SO_A],
-                       Tprev_r, active, set_r, so[SO_PITCH_ACC], wo_r)
+            wheel_step(fp_f, fs_f, bank_f, fo_f, pp_f, ps_f, wp_f, ws_f, meas[0],
+                       meas[3] != 0.0, v_ctl, so[SO_A], Tprev_f, active, set_f,
+                       so[SO_PITCH_ACC], wo_f)
+            wheel_step(fp_r, fs_r, bank_r, fo_r, pp_r, ps_r, wp_r, ws_r, meas[1],
+                       meas[4] != 0.0, v_ctl, so[SO_A], Tprev_r, active, set_r,
+                       so[SO_PITCH_ACC], wo_r)
             if wo_f[WO_TORQUE_BOOST] != 0.0:
                 csf[S_T] = min(csf[S_T] + wo_f[WO_TORQUE_BOOST], cpf[C_TMAX])
             if wo_r[WO_TORQUE_BOOST] != 0.0:
@@ -146,60 +149,57 @@ def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
         csr[S_RIDER] = profile_value(rdr_t, rdr_v, t) if rdr_t.shape[0] else math.nan
         controller_step(cpf, csf, meas[0], v_ctl, set_f, meas[3] != 0.0 and valid_v, outf)
         controller_step(cpr, csr, meas[1], v_ctl, set_r, meas[4] != 0.0 and valid_v, outr)
-        row = rec[k]
-        # the order of closed_loop.COLUMNS
-        row[0] = t
-        row[1] = k
-        row[2] = y[0]
-        row[3] = y[1]
-        row[4] = dv
-        row[5] = slip_f
-        row[6] = slip_r
-        row[7] = outf[O_SLIP]
-        row[8] = outr[O_SLIP]
-        row[9] = set_f
-        row[10] = set_r
-        row[11] = outf[O_S]
-        row[12] = outr[O_S]
-        row[13] = outf[O_S_DOT]
-        row[14] = outr[O_S_DOT]
-        row[15] = outf[O_TORQUE]
-        row[16] = outr[O_TORQUE]
-        row[17] = y[TBF]
-        row[18] = y[TBR]
-        row[19] = outf[O_MODE]
-        row[20] = outr[O_MODE]
-        row[21] = outf[O_PHASE]
-        row[22] = outr[O_PHASE]
-        row[23] = outf[O_REGION]
-        row[24] = outr[O_REGION]
-        row[25] = ist[LOCKF]
-        row[26] = ist[LOCKR]
-        row[27] = ist[LIFT]
-        row[28] = outf[O_ZMAX]
-        row[29] = outr[O_ZMAX]
-        row[30] = outf[O_ALPHA]
-        row[31] = outr[O_ALPHA]
-        row[32] = outf[O_V]
-        row[33] = outr[O_V]
-        row[34] = (y[6] - y[8]) / wheelbase   # pitch, as VehicleState.pitch
-        row[35] = ist[SEGF]                   # mapped to the road's peak mu by the caller
+        # the order of closed_loop.COLUMNS (into rec[k] itself: no row view per sample)
+        rec[k, 0] = t
+        rec[k, 1] = k
+        rec[k, 2] = y[0]
+        rec[k, 3] = y[1]
+        rec[k, 4] = dv
+        rec[k, 5] = slip_f
+        rec[k, 6] = slip_r
+        rec[k, 7] = outf[O_SLIP]
+        rec[k, 8] = outr[O_SLIP]
+        rec[k, 9] = set_f
+        rec[k, 10] = set_r
+        rec[k, 11] = outf[O_S]
+        rec[k, 12] = outr[O_S]
+        rec[k, 13] = outf[O_S_DOT]
+        rec[k, 14] = outr[O_S_DOT]
+        rec[k, 15] = outf[O_TORQUE]
+        rec[k, 16] = outr[O_TORQUE]
+        rec[k, 17] = y[TBF]
+        rec[k, 18] = y[TBR]
+        rec[k, 19] = outf[O_MODE]
+        rec[k, 20] = outr[O_MODE]
+        rec[k, 21] = outf[O_PHASE]
+        rec[k, 22] = outr[O_PHASE]
+        rec[k, 23] = outf[O_REGION]
+        rec[k, 24] = outr[O_REGION]
+        rec[k, 25] = ist[LOCKF]
+        rec[k, 26] = ist[LOCKR]
+        rec[k, 27] = ist[LIFT]
+        rec[k, 28] = outf[O_ZMAX]
+        rec[k, 29] = outr[O_ZMAX]
+        rec[k, 30] = outf[O_ALPHA]
+        rec[k, 31] = outr[O_ALPHA]
+        rec[k, 32] = outf[O_V]
+        rec[k, 33] = outr[O_V]
+        rec[k, 34] = (y[6] - y[8]) / wheelbase   # pitch, as VehicleState.pitch
+        rec[k, 35] = ist[SEGF]                   # mapped to the road's peak mu by the caller
         Tcf = outf[O_TORQUE]
         Tcr = outr[O_TORQUE]
         if estimation != EST_NONE:
-            fo_f = wheel_f[3]
-            fo_r = wheel_r[3]
-            row[36] = so[SO_V]
-            row[37] = fo_f[FO_MU]
-            row[38] = fo_r[FO_MU]
-            row[39] = fo_f[FO_PEAK_SLIP]
-            row[40] = fo_r[FO_PEAK_SLIP]
-            row[41] = fo_f[FO_TARGET]
-            row[42] = fo_r[FO_TARGET]
-            row[43] = fo_f[FO_JUMP]
-            row[44] = fo_r[FO_JUMP]
-            row[45] = wo_f[WO_PHASE]
-            row[46] = wo_r[WO_PHASE]
+            rec[k, 36] = so[SO_V]
+            rec[k, 37] = fo_f[FO_MU]
+            rec[k, 38] = fo_r[FO_MU]
+            rec[k, 39] = fo_f[FO_PEAK_SLIP]
+            rec[k, 40] = fo_r[FO_PEAK_SLIP]
+            rec[k, 41] = fo_f[FO_TARGET]
+            rec[k, 42] = fo_r[FO_TARGET]
+            rec[k, 43] = fo_f[FO_JUMP]
+            rec[k, 44] = fo_r[FO_JUMP]
+            rec[k, 45] = wo_f[WO_PHASE]
+            rec[k, 46] = wo_r[WO_PHASE]
             Tprev_f = Tcf           # the estimators' applied-torque model takes u_{k-1}
             Tprev_r = Tcr
         if not (math.isfinite(Tcf) and math.isfinite(Tcr)):

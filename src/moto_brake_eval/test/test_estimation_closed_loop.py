@@ -168,8 +168,9 @@ def test_rls_bank_matches_the_two_parameter_rls_algebra():
     P12, cost = 0.1 * rng.random(n), rng.random(n)
     lam, c, phi2, y, rho = 0.1, 0.8, -0.09, 0.9, 0.99
     ref = [a.copy() for a in (phi1, th1, th3, P11, P12, P22, cost)]
-    best, e_best = bank_update(t2, phi1, th1, th3, P11, P12, P22, cost, lam, c, phi2, y,
-                               rho, 1e9, 2)
+    bank = np.array([t2, phi1, th1, th3, P11, P12, P22, cost])  # rows B_T2 ... B_COST
+    best, e_best = bank_update(bank, lam, c, phi2, y, rho, 1e9, 2)
+    phi1, th1, th3, P11, P12, P22, cost = bank[1:]
     p1 = c * ref[0] + (1 - c) * (1 - np.exp(-t2 * lam))
     for i in range(n):
         P = np.array([[ref[3][i], ref[4][i]], [ref[4][i], ref[5][i]]])
