@@ -52,13 +52,24 @@ STATUS_OK, STATUS_COMMAND_NOT_FINITE, STATUS_STATE_NOT_FINITE = 0, 1, 2
 
 
 @njit
-def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
+def closed_loop(*args):
+    """``_closed_loop(*args, scratch...)`` with the per-sample scratch arrays allocated here
+    (the loop itself allocates nothing, so it runs without reference counting)."""
+    return _closed_loop(*args, np.empty(O_SIZE), np.empty(O_SIZE), np.empty(6), np.empty(4),
+                        np.empty(SO_SIZE))
+
+
+# no reference counting: the loop and what it calls only index the arrays they are given
+# (borrowed from the caller for the call) and allocate none; the count's atomic increment
+# and decrement per array argument of every call were a quarter of an estimated run's CPU
+@njit(refcount=False)
+def _closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
                 dbuf, y, ist, ev, P, starts, wheelbase,
                 sp, windows, ring, line, held, si, noise,
                 spf_t, spf_v, spr_t, spr_v,
                 cpf, csf, cpr, csr, rec,
                 estimation, v_cut, l_r, l_f, imu, speed, wheel_f, wheel_r,
-                jumps_v, jump_first, jst, guard, rider, tprev):
+                jumps_v, jump_first, jst, guard, rider, tprev, outf, outr, meas, imo, so):
     """Run from sample ``k0`` until the vehicle stopped, sample ``k_max`` or ``t >
     stop_time``; returns ``(next sample, status)`` (``STATUS_*``; on an error the row of
     the failing sample is the last one written). ``noise`` and the IMU's noise table hold
@@ -81,14 +92,7 @@ def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
     contact and every later start of the segments before it there too (zero length:
     the profile of the stepwise run, ``kept + (x_front, road)``, to ``segment_index``);
     ``jst[0]``: the next jump (the caller reads it back)."""
-    outf = np.empty(O_SIZE)
-    outr = np.empty(O_SIZE)
-    meas = np.empty(6)
-    imo = np.empty(4)
-    so = np.empty(SO_SIZE)
-    # the tuples' arrays unpacked once: each item taken from a tuple (or a row view)
-    # inside the loop costs a reference count up and down per sample, atomic operations
-    # that were a quarter of an estimated run's time
+    # the tuples' arrays unpacked once (not an item of a tuple per sample)
     fp_f, fs_f, bank_f, fo_f, pp_f, ps_f, wp_f, ws_f, wo_f = wheel_f
     fp_r, fs_r, bank_r, fo_r, pp_r, ps_r, wp_r, ws_r, wo_r = wheel_r
     ip, iw, iline, ifs, isi, inoise = imu

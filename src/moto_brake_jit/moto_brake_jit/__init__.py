@@ -66,14 +66,23 @@ if not _config.CACHE_DIR:  # numba was imported before us: point it here all the
 DISABLED = bool(_config.DISABLE_JIT)
 
 
-def njit(fn=None, **options):
+def njit(fn=None, *, refcount: bool = True, **options):
     """``numba.njit`` with the project's options: cached on disk, no GIL held.
 
     IEEE semantics are kept (no ``fastmath``): the compiled loop gives the same floats as
     the interpreted one, which the agreement tests check.
+
+    ``refcount=False``: compiled without numba's reference counting of arrays (its
+    ``_nrt`` option; the functions it calls inherit that), for a function that only
+    indexes the arrays it is given and returns no array: each call of a counted function
+    increments and decrements the count of every array argument atomically, which in a
+    per-sample loop costs more than the arithmetic. Such a function cannot allocate an
+    array (numba then refuses to compile it): a counted wrapper allocates and calls it.
     """
     options.setdefault("cache", True)
     options.setdefault("nogil", True)
+    if not refcount:
+        options["_nrt"] = False
     if fn is None:
         return lambda f: numba.njit(f, **options)
     return numba.njit(fn, **options)
