@@ -268,7 +268,7 @@ def _run_compiled(sim, front, rear, stop_time: float, rec: RunRecord, est=None,
     model.prepare(n_sub)
     k_left = sim.samples_left()
     n_cols = N_COLUMNS if est is None else N_COLUMNS_EST
-    rows = np.empty((k_left, n_cols))
+    rows = np.empty((n_cols, k_left))     # a column per row: contiguous columns
     if est is None:
         mode = EST_NONE
         imu, speed, wheel_f, wheel_r = no_estimation()
@@ -325,7 +325,7 @@ def _run_compiled(sim, front, rear, stop_time: float, rec: RunRecord, est=None,
         chunk *= 2
     rec.wall_time_s = time.perf_counter() - wall0
     sim.k += n
-    rows = rows[:n]
+    rows = rows[:, :n]
     # the compiled loop writes the front wheel's segment of the profile with every jump
     segments = list(model.road_profile.segments) + [(math.inf, road) for road in roads]
     done = int(jst[0])
@@ -337,10 +337,10 @@ def _run_compiled(sim, front, rear, stop_time: float, rec: RunRecord, est=None,
         model.set_road_profile(RoadProfile(kept + ((x_front, roads[done - 1]),)))
         del sim._jumps[:done]
     if n:
-        model.refresh(rows[-1, COLUMNS.index("torque_cmd_f")],
-                      rows[-1, COLUMNS.index("torque_cmd_r")])
+        model.refresh(rows[COLUMNS.index("torque_cmd_f"), -1],
+                      rows[COLUMNS.index("torque_cmd_r"), -1])
     for j, name in enumerate(COLUMNS[:n_cols]):
-        col = rows[:, j]
+        col = rows[j]
         if name in _INT_COLUMNS:
             col = col.astype(np.int64)
         elif name in _BOOL_COLUMNS:

@@ -2,7 +2,8 @@
 
 :func:`closed_loop` is the sample protocol of ``closed_loop.run_offline`` (sensors of x_k ->
 both controllers -> the model holds the commands over [t_k, t_k + dt)) on the arrays of the
-simulator's and the controllers' objects, writing one row of ``COLUMNS`` per sample. It
+simulator's and the controllers' objects, writing ``rec[j, k]``: column j of ``COLUMNS``
+(one contiguous array per column, what the record and the metrics read), sample k. It
 calls the same compiled functions the objects call one sample at a time (the model
 variant's ``advance``/``outputs``, ``sensor_measure``, ``profile_value``,
 ``controller_step``), so both give the same floats; the lockstep ROS run does the latter.
@@ -71,8 +72,8 @@ def _closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
                 estimation, v_cut, l_r, l_f, imu, speed, wheel_f, wheel_r,
                 jumps_v, jump_first, jst, guard, rider, tprev, outf, outr, meas, imo, so):
     """Run from sample ``k0`` until the vehicle stopped, sample ``k_max`` or ``t >
-    stop_time``; returns ``(next sample, status)`` (``STATUS_*``; on an error the row of
-    the failing sample is the last one written). ``noise`` and the IMU's noise table hold
+    stop_time``; returns ``(next sample, status)`` (``STATUS_*``; on an error the failing
+    sample is the last one written). ``noise`` and the IMU's noise table hold
     the draws of samples ``k0, k0 + 1, ...`` (or one zero row: no noise), so a run goes
     in chunks, each call going on where the last one stopped (``tprev``: both wheels'
     last command, for the estimators, kept between the calls).
@@ -153,57 +154,57 @@ def _closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
         csr[S_RIDER] = profile_value(rdr_t, rdr_v, t) if rdr_t.shape[0] else math.nan
         controller_step(cpf, csf, meas[0], v_ctl, set_f, meas[3] != 0.0 and valid_v, outf)
         controller_step(cpr, csr, meas[1], v_ctl, set_r, meas[4] != 0.0 and valid_v, outr)
-        # the order of closed_loop.COLUMNS (into rec[k] itself: no row view per sample)
-        rec[k, 0] = t
-        rec[k, 1] = k
-        rec[k, 2] = y[0]
-        rec[k, 3] = y[1]
-        rec[k, 4] = dv
-        rec[k, 5] = slip_f
-        rec[k, 6] = slip_r
-        rec[k, 7] = outf[O_SLIP]
-        rec[k, 8] = outr[O_SLIP]
-        rec[k, 9] = set_f
-        rec[k, 10] = set_r
-        rec[k, 11] = outf[O_S]
-        rec[k, 12] = outr[O_S]
-        rec[k, 13] = outf[O_S_DOT]
-        rec[k, 14] = outr[O_S_DOT]
-        rec[k, 15] = outf[O_TORQUE]
-        rec[k, 16] = outr[O_TORQUE]
-        rec[k, 17] = y[TBF]
-        rec[k, 18] = y[TBR]
-        rec[k, 19] = outf[O_MODE]
-        rec[k, 20] = outr[O_MODE]
-        rec[k, 21] = outf[O_PHASE]
-        rec[k, 22] = outr[O_PHASE]
-        rec[k, 23] = outf[O_REGION]
-        rec[k, 24] = outr[O_REGION]
-        rec[k, 25] = ist[LOCKF]
-        rec[k, 26] = ist[LOCKR]
-        rec[k, 27] = ist[LIFT]
-        rec[k, 28] = outf[O_ZMAX]
-        rec[k, 29] = outr[O_ZMAX]
-        rec[k, 30] = outf[O_ALPHA]
-        rec[k, 31] = outr[O_ALPHA]
-        rec[k, 32] = outf[O_V]
-        rec[k, 33] = outr[O_V]
-        rec[k, 34] = (y[6] - y[8]) / wheelbase   # pitch, as VehicleState.pitch
-        rec[k, 35] = ist[SEGF]                   # mapped to the road's peak mu by the caller
+        # the order of closed_loop.COLUMNS, written in place (no view per sample)
+        rec[0, k] = t
+        rec[1, k] = k
+        rec[2, k] = y[0]
+        rec[3, k] = y[1]
+        rec[4, k] = dv
+        rec[5, k] = slip_f
+        rec[6, k] = slip_r
+        rec[7, k] = outf[O_SLIP]
+        rec[8, k] = outr[O_SLIP]
+        rec[9, k] = set_f
+        rec[10, k] = set_r
+        rec[11, k] = outf[O_S]
+        rec[12, k] = outr[O_S]
+        rec[13, k] = outf[O_S_DOT]
+        rec[14, k] = outr[O_S_DOT]
+        rec[15, k] = outf[O_TORQUE]
+        rec[16, k] = outr[O_TORQUE]
+        rec[17, k] = y[TBF]
+        rec[18, k] = y[TBR]
+        rec[19, k] = outf[O_MODE]
+        rec[20, k] = outr[O_MODE]
+        rec[21, k] = outf[O_PHASE]
+        rec[22, k] = outr[O_PHASE]
+        rec[23, k] = outf[O_REGION]
+        rec[24, k] = outr[O_REGION]
+        rec[25, k] = ist[LOCKF]
+        rec[26, k] = ist[LOCKR]
+        rec[27, k] = ist[LIFT]
+        rec[28, k] = outf[O_ZMAX]
+        rec[29, k] = outr[O_ZMAX]
+        rec[30, k] = outf[O_ALPHA]
+        rec[31, k] = outr[O_ALPHA]
+        rec[32, k] = outf[O_V]
+        rec[33, k] = outr[O_V]
+        rec[34, k] = (y[6] - y[8]) / wheelbase   # pitch, as VehicleState.pitch
+        rec[35, k] = ist[SEGF]                   # mapped to the road's peak mu by the caller
         Tcf = outf[O_TORQUE]
         Tcr = outr[O_TORQUE]
         if estimation != EST_NONE:
-            rec[k, 36] = so[SO_V]
-            rec[k, 37] = fo_f[FO_MU]
-            rec[k, 38] = fo_r[FO_MU]
-            rec[k, 39] = fo_f[FO_PEAK_SLIP]
-            rec[k, 40] = fo_r[FO_PEAK_SLIP]
-            rec[k, 41] = fo_f[FO_TARGET]
-            rec[k, 42] = fo_r[FO_TARGET]
-            rec[k, 43] = fo_f[FO_JUMP]
-            rec[k, 44] = fo_r[FO_JUMP]
-            rec[k, 45] = wo_f[WO_PHASE]
-            rec[k, 46] = wo_r[WO_PHASE]
+            rec[36, k] = so[SO_V]
+            rec[37, k] = fo_f[FO_MU]
+            rec[38, k] = fo_r[FO_MU]
+            rec[39, k] = fo_f[FO_PEAK_SLIP]
+            rec[40, k] = fo_r[FO_PEAK_SLIP]
+            rec[41, k] = fo_f[FO_TARGET]
+            rec[42, k] = fo_r[FO_TARGET]
+            rec[43, k] = fo_f[FO_JUMP]
+            rec[44, k] = fo_r[FO_JUMP]
+            rec[45, k] = wo_f[WO_PHASE]
+            rec[46, k] = wo_r[WO_PHASE]
             Tprev_f = Tcf           # the estimators' applied-torque model takes u_{k-1}
             Tprev_r = Tcr
         if not (math.isfinite(Tcf) and math.isfinite(Tcr)):
