@@ -22,7 +22,10 @@ times, side by side with the interpreted path (``NUMBA_DISABLE_JIT=1``). JSON on
   vehicles x seeds) with one thread per CPU, simulated time / wall time, metrics included;
   ``batch_rtf_one_worker`` the same on one thread; ``batch_rtf_measured_speed`` the same
   cases with the measured speed (no estimators in the loop), ``batch_rtf_abs`` with
-  controller abs (see :func:`batch_cases`).
+  controller abs (see :func:`batch_cases`); ``*_cpu_ms_per_case`` the process's CPU time
+  per case (loop, set-up and metrics: what a quiet machine's cores divide among them),
+  ``*_one_worker_per_cpu_s`` against ``batch_rtf_per_cpu_s`` what running the cases side
+  by side costs in CPU; ``load_average_batch`` the load right after the batch.
 
 Single figures are the best of ``--repeat`` runs (a virtual machine's neighbours steal
 time); the ``*_cpu`` / ``*_per_cpu_s`` variants divide by CPU time instead of wall time (less
@@ -111,8 +114,9 @@ def batch_cases(n: int, kind: str = "mixed") -> list[dict]:
 
 
 def batch_rtf(n_cases: int, workers: int | None, repeat: int, kind: str = "mixed"
-              ) -> tuple[float, float]:
-    """(simulated / wall time, simulated / CPU time of the process), best of ``repeat``."""
+              ) -> tuple[float, float, float]:
+    """(simulated / wall time, simulated / CPU time of the process, CPU ms per case), best
+    of ``repeat``."""
     from moto_brake_eval.batch import run_cases
     cases = batch_cases(n_cases, kind)
     run_cases(cases[:2], workers=1)
@@ -126,7 +130,7 @@ def batch_rtf(n_cases: int, workers: int | None, repeat: int, kind: str = "mixed
             raise RuntimeError(f"batch case failed: {failed[0]['error']}")
         sim = sum(r["samples"] for r in results) * 1e-3
         best, best_cpu = max(best, sim / wall), max(best_cpu, sim / used)
-    return best, best_cpu
+    return best, best_cpu, 1e3 * sim / best_cpu / len(cases)
 
 
 def _steal_seconds() -> float:
@@ -232,12 +236,14 @@ def main(argv=None) -> int:
     out["estimated_stepwise_rtf"] = closed_loop_rtf(max(1, args.repeat // 2), *ESTIMATED,
                                                     compiled=False)[0]
     out["batch_cases"] = args.cases
-    out["batch_rtf"], out["batch_rtf_per_cpu_s"] = batch_rtf(args.cases, None,
-                                                             max(1, args.repeat // 2))
-    out["batch_rtf_one_worker"], _ = batch_rtf(args.cases, 1, 1)
+    (out["batch_rtf"], out["batch_rtf_per_cpu_s"],
+     out["batch_cpu_ms_per_case"]) = batch_rtf(args.cases, None, max(1, args.repeat // 2))
+    out["load_average_batch"] = _load()
+    (out["batch_rtf_one_worker"], out["batch_rtf_one_worker_per_cpu_s"],
+     out["batch_cpu_ms_per_case_one_worker"]) = batch_rtf(args.cases, 1, 1)
     for kind, key in (("measured", "batch_rtf_measured_speed"), ("abs", "batch_rtf_abs")):
-        out[key], out[f"{key}_per_cpu_s"] = batch_rtf(args.cases, None,
-                                                      max(1, args.repeat // 2), kind)
+        out[key], out[f"{key}_per_cpu_s"], out[f"{key}_cpu_ms_per_case"] = batch_rtf(
+            args.cases, None, max(1, args.repeat // 2), kind)
     out.update(_child("python", _child_env(NUMBA_DISABLE_JIT="1")))
     out["load_average_end"] = _load()
     out["steal_s_per_s"] = (_steal_seconds() - steal0) / (time.perf_counter() - wall0)
