@@ -2,7 +2,8 @@
 
 :func:`closed_loop` is the sample protocol of ``closed_loop.run_offline`` (sensors of x_k ->
 both controllers -> the model holds the commands over [t_k, t_k + dt)) on the arrays of the
-simulator's and the controllers' objects, writing one row of ``COLUMNS`` per sample. It
+simulator's and the controllers' objects, writing ``rec[j, k]``: column j of ``COLUMNS``
+(one contiguous array per column, what the record and the metrics read), sample k. It
 calls the same compiled functions the objects call one sample at a time (the model
 variant's ``advance``/``outputs``, ``sensor_measure``, ``profile_value``,
 ``controller_step``), so both give the same floats; the lockstep ROS run does the latter.
@@ -52,16 +53,27 @@ STATUS_OK, STATUS_COMMAND_NOT_FINITE, STATUS_STATE_NOT_FINITE = 0, 1, 2
 
 
 @njit
-def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
+def closed_loop(*args):
+    """``_closed_loop(*args, scratch...)`` with the per-sample scratch arrays allocated here
+    (the loop itself allocates nothing, so it runs without reference counting)."""
+    return _closed_loop(*args, np.empty(O_SIZE), np.empty(O_SIZE), np.empty(6), np.empty(4),
+                        np.empty(SO_SIZE))
+
+
+# no reference counting: the loop and what it calls only index the arrays they are given
+# (borrowed from the caller for the call) and allocate none; the count's atomic increment
+# and decrement per array argument of every call were a quarter of an estimated run's CPU
+@njit(refcount=False)
+def _closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
                 dbuf, y, ist, ev, P, starts, wheelbase,
                 sp, windows, ring, line, held, si, noise,
                 spf_t, spf_v, spr_t, spr_v,
                 cpf, csf, cpr, csr, rec,
                 estimation, v_cut, l_r, l_f, imu, speed, wheel_f, wheel_r,
-                jumps_v, jump_first, jst, guard, rider, tprev):
+                jumps_v, jump_first, jst, guard, rider, tprev, outf, outr, meas, imo, so):
     """Run from sample ``k0`` until the vehicle stopped, sample ``k_max`` or ``t >
-    stop_time``; returns ``(next sample, status)`` (``STATUS_*``; on an error the row of
-    the failing sample is the last one written). ``noise`` and the IMU's noise table hold
+    stop_time``; returns ``(next sample, status)`` (``STATUS_*``; on an error the failing
+    sample is the last one written). ``noise`` and the IMU's noise table hold
     the draws of samples ``k0, k0 + 1, ...`` (or one zero row: no noise), so a run goes
     in chunks, each call going on where the last one stopped (``tprev``: both wheels'
     last command, for the estimators, kept between the calls).
@@ -81,14 +93,11 @@ def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
     contact and every later start of the segments before it there too (zero length:
     the profile of the stepwise run, ``kept + (x_front, road)``, to ``segment_index``);
     ``jst[0]``: the next jump (the caller reads it back)."""
-    outf = np.empty(O_SIZE)
-    outr = np.empty(O_SIZE)
-    meas = np.empty(6)
-    imo = np.empty(4)
-    so = np.empty(SO_SIZE)
-    wo_f = wheel_f[8]
-    wo_r = wheel_r[8]
-    inoise = imu[5]
+    # the tuples' arrays unpacked once (not an item of a tuple per sample)
+    fp_f, fs_f, bank_f, fo_f, pp_f, ps_f, wp_f, ws_f, wo_f = wheel_f
+    fp_r, fs_r, bank_r, fo_r, pp_r, ps_r, wp_r, ws_r, wo_r = wheel_r
+    ip, iw, iline, ifs, isi, inoise = imu
+    sp_s, ss_s = speed
     last_inoise = inoise.shape[0] - 1
     Tprev_f = tprev[0]
     Tprev_r = tprev[1]
@@ -112,22 +121,21 @@ def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
         valid_v = meas[5] != 0.0
         if estimation != EST_NONE:
             # VehicleState.pitch, pitch_rate, heave_rate of x_k
-            imu_measure(imu[0], imu[1], imu[2], imu[3], imu[4],
-                        inoise[min(k - k0, last_inoise)],
+            imu_measure(ip, iw, iline, ifs, isi, inoise[min(k - k0, last_inoise)],
                         t, dv, (y[6] - y[8]) / wheelbase, (y[7] - y[9]) / wheelbase,
                         (l_r * y[7] + l_f * y[9]) / wheelbase, imo)
-            speed_step(speed[0], speed[1], meas[0], meas[1], meas[3] != 0.0, meas[4] != 0.0,
+            speed_step(sp_s, ss_s, meas[0], meas[1], meas[3] != 0.0, meas[4] != 0.0,
                        imo[0], imo[2], imo[3] != 0.0, imo[1], so)
             if estimation == EST_ESTIMATED_SPEED:
                 v_ctl = so[SO_V]
                 valid_v = math.isfinite(v_ctl)
             active = valid_v and v_ctl > v_cut
-            wheel_step(wheel_f[0], wheel_f[1], wheel_f[2], wheel_f[3], wheel_f[4], wheel_f[5],
-                       wheel_f[6], wheel_f[7], meas[0], meas[3] != 0.0, v_ctl, so[SO_A],
-                       Tprev_f, active, set_f, so[SO_PITCH_ACC], wo_f)
-            wheel_step(wheel_r[0], wheel_r[1], wheel_r[2], wheel_r[3], wheel_r[4], wheel_r[5],
-                       wheel_r[6], wheel_r[7], meas[1], meas[4] != 0.0, v_ctl, so[SO_A],
-                       Tprev_r, active, set_r, so[SO_PITCH_ACC], wo_r)
+            wheel_step(fp_f, fs_f, bank_f, fo_f, pp_f, ps_f, wp_f, ws_f, meas[0],
+                       meas[3] != 0.0, v_ctl, so[SO_A], Tprev_f, active, set_f,
+                       so[SO_PITCH_ACC], wo_f)
+            wheel_step(fp_r, fs_r, bank_r, fo_r, pp_r, ps_r, wp_r, ws_r, meas[1],
+                       meas[4] != 0.0, v_ctl, so[SO_A], Tprev_r, active, set_r,
+                       so[SO_PITCH_ACC], wo_r)
             if wo_f[WO_TORQUE_BOOST] != 0.0:
                 csf[S_T] = min(csf[S_T] + wo_f[WO_TORQUE_BOOST], cpf[C_TMAX])
             if wo_r[WO_TORQUE_BOOST] != 0.0:
@@ -146,60 +154,57 @@ def closed_loop(k0, k_max, stop_time, dt, n_sub, hs, eh, e1, T_max_f, T_max_r,
         csr[S_RIDER] = profile_value(rdr_t, rdr_v, t) if rdr_t.shape[0] else math.nan
         controller_step(cpf, csf, meas[0], v_ctl, set_f, meas[3] != 0.0 and valid_v, outf)
         controller_step(cpr, csr, meas[1], v_ctl, set_r, meas[4] != 0.0 and valid_v, outr)
-        row = rec[k]
-        # the order of closed_loop.COLUMNS
-        row[0] = t
-        row[1] = k
-        row[2] = y[0]
-        row[3] = y[1]
-        row[4] = dv
-        row[5] = slip_f
-        row[6] = slip_r
-        row[7] = outf[O_SLIP]
-        row[8] = outr[O_SLIP]
-        row[9] = set_f
-        row[10] = set_r
-        row[11] = outf[O_S]
-        row[12] = outr[O_S]
-        row[13] = outf[O_S_DOT]
-        row[14] = outr[O_S_DOT]
-        row[15] = outf[O_TORQUE]
-        row[16] = outr[O_TORQUE]
-        row[17] = y[TBF]
-        row[18] = y[TBR]
-        row[19] = outf[O_MODE]
-        row[20] = outr[O_MODE]
-        row[21] = outf[O_PHASE]
-        row[22] = outr[O_PHASE]
-        row[23] = outf[O_REGION]
-        row[24] = outr[O_REGION]
-        row[25] = ist[LOCKF]
-        row[26] = ist[LOCKR]
-        row[27] = ist[LIFT]
-        row[28] = outf[O_ZMAX]
-        row[29] = outr[O_ZMAX]
-        row[30] = outf[O_ALPHA]
-        row[31] = outr[O_ALPHA]
-        row[32] = outf[O_V]
-        row[33] = outr[O_V]
-        row[34] = (y[6] - y[8]) / wheelbase   # pitch, as VehicleState.pitch
-        row[35] = ist[SEGF]                   # mapped to the road's peak mu by the caller
+        # the order of closed_loop.COLUMNS, written in place (no view per sample)
+        rec[0, k] = t
+        rec[1, k] = k
+        rec[2, k] = y[0]
+        rec[3, k] = y[1]
+        rec[4, k] = dv
+        rec[5, k] = slip_f
+        rec[6, k] = slip_r
+        rec[7, k] = outf[O_SLIP]
+        rec[8, k] = outr[O_SLIP]
+        rec[9, k] = set_f
+        rec[10, k] = set_r
+        rec[11, k] = outf[O_S]
+        rec[12, k] = outr[O_S]
+        rec[13, k] = outf[O_S_DOT]
+        rec[14, k] = outr[O_S_DOT]
+        rec[15, k] = outf[O_TORQUE]
+        rec[16, k] = outr[O_TORQUE]
+        rec[17, k] = y[TBF]
+        rec[18, k] = y[TBR]
+        rec[19, k] = outf[O_MODE]
+        rec[20, k] = outr[O_MODE]
+        rec[21, k] = outf[O_PHASE]
+        rec[22, k] = outr[O_PHASE]
+        rec[23, k] = outf[O_REGION]
+        rec[24, k] = outr[O_REGION]
+        rec[25, k] = ist[LOCKF]
+        rec[26, k] = ist[LOCKR]
+        rec[27, k] = ist[LIFT]
+        rec[28, k] = outf[O_ZMAX]
+        rec[29, k] = outr[O_ZMAX]
+        rec[30, k] = outf[O_ALPHA]
+        rec[31, k] = outr[O_ALPHA]
+        rec[32, k] = outf[O_V]
+        rec[33, k] = outr[O_V]
+        rec[34, k] = (y[6] - y[8]) / wheelbase   # pitch, as VehicleState.pitch
+        rec[35, k] = ist[SEGF]                   # mapped to the road's peak mu by the caller
         Tcf = outf[O_TORQUE]
         Tcr = outr[O_TORQUE]
         if estimation != EST_NONE:
-            fo_f = wheel_f[3]
-            fo_r = wheel_r[3]
-            row[36] = so[SO_V]
-            row[37] = fo_f[FO_MU]
-            row[38] = fo_r[FO_MU]
-            row[39] = fo_f[FO_PEAK_SLIP]
-            row[40] = fo_r[FO_PEAK_SLIP]
-            row[41] = fo_f[FO_TARGET]
-            row[42] = fo_r[FO_TARGET]
-            row[43] = fo_f[FO_JUMP]
-            row[44] = fo_r[FO_JUMP]
-            row[45] = wo_f[WO_PHASE]
-            row[46] = wo_r[WO_PHASE]
+            rec[36, k] = so[SO_V]
+            rec[37, k] = fo_f[FO_MU]
+            rec[38, k] = fo_r[FO_MU]
+            rec[39, k] = fo_f[FO_PEAK_SLIP]
+            rec[40, k] = fo_r[FO_PEAK_SLIP]
+            rec[41, k] = fo_f[FO_TARGET]
+            rec[42, k] = fo_r[FO_TARGET]
+            rec[43, k] = fo_f[FO_JUMP]
+            rec[44, k] = fo_r[FO_JUMP]
+            rec[45, k] = wo_f[WO_PHASE]
+            rec[46, k] = wo_r[WO_PHASE]
             Tprev_f = Tcf           # the estimators' applied-torque model takes u_{k-1}
             Tprev_r = Tcr
         if not (math.isfinite(Tcf) and math.isfinite(Tcr)):
