@@ -46,6 +46,19 @@ def test_a_missing_block_is_one_line(tmp_path):
         readme_report.replace_block("no blocks here", "demo", "x")
 
 
+def _estimation_cells(rms: str, delay: str, missed: str) -> dict:
+    """The summary's estimator figures back from their cells: "0.51", "F 239, R 584",
+    "F 0/12, R 1/12" ("-": none)."""
+    out = {"speed_error_rms_max": None if rms == "-" else float(rms) / 100.0}
+    if missed != "-":
+        for wheel, d, m in zip(("front", "rear"), delay.split(", "), missed.split(", ")):
+            ms = d.split()[1]
+            out[f"jump_delay_{wheel}_max_s"] = None if ms == "-" else float(ms) / 1e3
+            gone, changes = m.split()[1].split("/")
+            out[f"jumps_missed_{wheel}"], out[f"jump_changes_{wheel}"] = int(gone), int(changes)
+    return out
+
+
 def test_the_suite_notes_follow_from_the_suite_table():
     pytest.importorskip("moto_brake_campaign")
     from moto_brake_campaign.report import baseline_notes, summary_table
@@ -57,6 +70,7 @@ def test_the_suite_notes_follow_from_the_suite_table():
         cells = [c.strip() for c in line.strip("|").split("|")]
         controllers[cells[0]] = {k: (math.inf if c == "inf" else float(c) if "." in c else int(c))
                                  for k, c in zip(KEYS, cells[1:])}
+        controllers[cells[0]].update(_estimation_cells(*cells[len(KEYS) + 1:]))
     summary = {"controllers": controllers}
     assert "\n".join(summary_table(summary)) in body
     for note in baseline_notes(summary):
