@@ -48,8 +48,13 @@ def _quantile(values, q: float) -> float:
     return float(np.quantile(vals, q, method="inverted_cdf"))
 
 
+def _finite(values) -> list:
+    """The values that are numbers (not None, NaN or inf)."""
+    return [v for v in values if v is not None and math.isfinite(v)]
+
+
 def _median(values) -> float:
-    vals = [v for v in values if v is not None and math.isfinite(v)]
+    vals = _finite(values)
     return float(np.median(vals)) if vals else float("nan")
 
 
@@ -60,7 +65,7 @@ def factor_columns(rows: list[dict], figure_names) -> list[str]:
 
 
 def _finite_max(values) -> float:
-    vals = [v for v in values if v is not None and math.isfinite(v)]
+    vals = _finite(values)
     return max(vals) if vals else float("nan")
 
 
