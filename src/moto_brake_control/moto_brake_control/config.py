@@ -1,4 +1,4 @@
-"""Controller configuration: schema, YAML loading, and validation against (4), (17), (19).
+"""Controller configuration: schema, YAML loading, validation, and the design envelope.
 
 Files in ``config/controllers/*.yaml`` use the ROS 2 parameter-file format::
 
@@ -36,9 +36,8 @@ from .errors import ControllerConfigError
 from .names import BASELINES, CONTROLLERS, WHEELS
 from .partition import box_violations, speed_band_violations
 from .schema import ParamSpec, param
-from .sosm import sosm_violations
 
-# equation that states the (alpha*, V) conditions of each controller kind
+# equation that states the (alpha*, V) conditions of each controller kind (design.certify)
 CONDITION_EQ = {"sosm": "(4)", "gs_sosm": "(19)", "fs_sosm": "(17)"}
 PARTITIONS = ("speed", "box")
 CUTOUT_MODES = ("hold", "release")
@@ -65,17 +64,73 @@ class WheelConfig:
     T_max: float = param(2000.0, "torque limit of the clamped integrator", "N m", lo=1.0, hi=1e5)
     V: tuple = param((3000.0,), "gain V_i per region, (3)/(16)/(18)", "N m/s", lo=0.0, hi=1e7,
                      lo_open=True, length=REGIONS)
-    # (0, 1] and below 3 G1/G2 are the conditions (4)/(17)/(19), checked with the bounds
-    alpha_star: tuple = param((0.5,), "modulation alpha*_i per region, (3); in (0, 1] and "
-                              "below 3 G1_i/G2_i, (4)", lo=0.0, lo_open=True,
+    # (0, 1] is the law's own range (3); below 3 G1/G2 is part of (4)/(17)/(19), which
+    # design.certify checks with the bounds of the model over the design envelope
+    alpha_star: tuple = param((0.5,), "modulation alpha*_i per region, (3); certified when "
+                              "below 3 G1_i/G2_i, (4)", lo=0.0, hi=1.0, lo_open=True,
                               length=REGIONS + "; gs_sosm: one for all")
-    G1: tuple = param((), "lower bound of h = r/(J v) per region", "1/(N m s)", lo=0.0,
-                      lo_open=True, empty=True, length=REGIONS + " or 1 for all")
-    G2: tuple = param((), "upper bound of h per region", "1/(N m s)", lo=0.0, lo_open=True,
-                      empty=True, length=REGIONS + " or 1 for all")
-    F: tuple = param((), "bound of phi (32) per region", "1/s^2", lo=0.0, empty=True,
-                     length=REGIONS + " or 1 for all")
+    # optional: the bounds are computed from the model over `design_envelope`; stated
+    # ones must hold for the model there (design.stated_bound_violations)
+    G1: tuple = param((), "lower bound of h = r/(J v) per region; none: from the model",
+                      "1/(N m s)", lo=0.0, lo_open=True, empty=True,
+                      length=REGIONS + " or 1 for all")
+    G2: tuple = param((), "upper bound of h per region; none: from the model", "1/(N m s)",
+                      lo=0.0, lo_open=True, empty=True, length=REGIONS + " or 1 for all")
+    F: tuple = param((), "bound of phi (32) per region; none: from the model", "1/s^2",
+                     lo=0.0, empty=True, length=REGIONS + " or 1 for all")
     outer: OuterConfig = field(default_factory=OuterConfig)
+
+
+# D of the design envelope: the slip moved by a 0.05 step of the paper's set-point protocol
+# (Sec. V) within 50 ms, i.e. the rate of the set-point tracking the law is there for; the
+# physical limit of any braking state, h (T_max + r Fz mu) by (26)/(35), is tens of 1/s
+DEFAULT_SLIP_RATE = 1.0
+
+
+@dataclass(frozen=True)
+class DesignEnvelope:
+    """The operating envelope over which `design` bounds g = h (31) and f = phi (32) of
+    each region from the model (vehicle file, roads) and checks (4)/(17)/(19): the
+    region's speed band within [v_min_design, v_max_design], both slips in [slip_min,
+    slip_max], |dlambda/dt| <= slip_rate (the inner regions bound the state, (7), (11)),
+    the roads named. What it certifies: docs/control.md, "What the bounds certify"."""
+    roads: str = param("dry_asphalt", "roads (names in roads.yaml, comma-separated) the "
+                       "envelope covers")
+    slip_min: float = param(0.0, "smallest slip of the envelope", lo=0.0, hi=1.0, hi_open=True)
+    slip_max: float = param(0.25, "largest slip of the envelope", lo=0.0, hi=1.0,
+                            lo_open=True)
+    slip_rate: tuple = param((DEFAULT_SLIP_RATE,), "D: |dlambda/dt| bound in the inner "
+                             "regions", "1/s", lo=0.0, hi=1e6, lo_open=True,
+                             length=REGIONS + " or 1 for all")
+    outer_slip_rate: float = param(10.0, "|dlambda/dt| of the other wheel in Z1 (F1_0 term)",
+                                   "1/s", lo=0.0, hi=1e6)
+    setpoint_accel: float = param(0.0, "bound of |d2 lambda*/dt2|; 0: piecewise-constant "
+                                  "set-points", "1/s^2", lo=0.0, hi=1e6)
+
+    @property
+    def road_names(self) -> tuple[str, ...]:
+        return tuple(n.strip() for n in self.roads.split(",") if n.strip())
+
+    def slip_rate_of(self, region: int) -> float:
+        """D of ``region`` (one value: all regions)."""
+        return self.slip_rate[region] if len(self.slip_rate) > 1 else self.slip_rate[0]
+
+
+def envelope_violations(env: DesignEnvelope, n_regions: int = 1,
+                        name=lambda field: field) -> list[str]:
+    """The rules tying the envelope's fields together (each field's own: `schema`):
+    slip_min < slip_max, slip_rate one value or one per region, a road named. ``name``
+    maps a field name to the name shown."""
+    r = []
+    if not env.slip_min < env.slip_max:
+        r.append(f"{name('slip_min')} = {env.slip_min:g} must be below "
+                 f"{name('slip_max')} = {env.slip_max:g}")
+    if len(env.slip_rate) not in (1, n_regions):
+        r.append(f"{name('slip_rate')} has {len(env.slip_rate)} values, needs 1 or "
+                 f"{n_regions} (one per region)")
+    if not env.road_names:
+        r.append(f"{name('roads')} = {env.roads!r} must name at least one road")
+    return r
 
 
 @dataclass(frozen=True)
@@ -127,11 +182,12 @@ class ControllerConfig:
                                  lo=0.0, hi=1.0)
     invalid_hold_time: float = param(0.05, "hold time on invalid input before the fail-safe "
                                      "ramp", "s", lo=0.0, hi=10.0)
-    v_min_design: float = param(3.0, "design envelope lower speed (design.py)", "m/s",
+    v_min_design: float = param(3.0, "design envelope lower speed (design_envelope)", "m/s",
                                 lo=0.1, hi=100.0)
-    v_max_design: float = param(40.0, "design envelope upper speed (design.py)", "m/s",
+    v_max_design: float = param(40.0, "design envelope upper speed (design_envelope)", "m/s",
                                 lo=0.1, hi=200.0)
     differentiator: DifferentiatorConfig = field(default_factory=DifferentiatorConfig)
+    design_envelope: DesignEnvelope = field(default_factory=DesignEnvelope)
     front: WheelConfig = field(default_factory=WheelConfig)
     rear: WheelConfig = field(default_factory=WheelConfig)
     # estimation_config.EstimationConfig of the `estimation.*` parameters, None without
@@ -421,11 +477,15 @@ def validate_controller_config(cfg: ControllerConfig, wheels: tuple[str, ...] = 
     ``wheels``: the wheels whose parameters are checked (a wheel's node: its own).
 
     Every field's own rule (finite, range, choices: `schema.violations`), the partition
-    rules (`partition.speed_band_violations`, `partition.box_violations`), and the
-    sliding-mode conditions: per region i, ``alpha*_i in (0,1] and (0, 3 G1_i/G2_i)`` and
-    ``V_i > max(F_i/(alpha*_i G1_i), 4 F_i/(3 G1_i - alpha*_i G2_i))`` - (4) for
-    sosm, (19) for gs_sosm (with alpha* common to all regions), (17) for fs_sosm
-    with additionally ``V_i > V_Max = max_j F_j/(alpha*_j G1_j)``.
+    rules (`partition.speed_band_violations`, `partition.box_violations`), the design
+    envelope's (`envelope_violations`) and the shapes the laws need (V per region, alpha*
+    per region or, gs_sosm, one; stated bounds G1, G2, F none, one or one per region).
+
+    The sliding-mode conditions (4)/(17)/(19) are *not* refusals: they hold or not for
+    the bounds of the model over the envelope, which `design.certify` reports (a gain the
+    theory cannot certify may still be the tested one); a file whose stated bounds
+    contradict the model is refused by `design.stated_bound_violations`, which needs
+    the model. docs/control.md, "What the bounds certify".
     """
     kind = cfg.controller
     if kind not in CONTROLLERS + BASELINES:
@@ -449,8 +509,10 @@ def validate_controller_config(cfg: ControllerConfig, wheels: tuple[str, ...] = 
     if kind in BASELINES:   # no S-SOSM inequalities: the baseline's own settings
         r += baseline_config.validate(kind, cfg.baseline)
     else:
+        if not any(x.startswith("design_envelope.") for x in bad):
+            r += envelope_violations(cfg.design_envelope, cfg.n_regions,
+                                     lambda f: f"design_envelope.{f}")
         for wh in wheels:
-            # the inequalities need finite numbers in range: checked once the fields are
             if not any(x.startswith(f"{wh}.") for x in bad):
                 r += _validate_wheel(cfg, wh)
     for name, block in optional_blocks().items():
@@ -461,7 +523,7 @@ def validate_controller_config(cfg: ControllerConfig, wheels: tuple[str, ...] = 
 
 def _validate_wheel(cfg: ControllerConfig, wh: str) -> list[str]:
     r: list[str] = []
-    kind, eq = cfg.controller, CONDITION_EQ[cfg.controller]
+    kind = cfg.controller
     w = cfg.wheel(wh)
     pre = f"{kind}.{wh}"
     n = cfg.n_regions
@@ -470,33 +532,13 @@ def _validate_wheel(cfg: ControllerConfig, wh: str) -> list[str]:
     if len(w.alpha_star) not in (1, n) if kind == "gs_sosm" else len(w.alpha_star) != n:
         r.append(f"{pre}.alpha_star has {len(w.alpha_star)} values, needs {n}"
                  + (" or 1" if kind == "gs_sosm" else ""))
-    nb = {len(w.G1), len(w.G2), len(w.F)}
-    if len(nb) != 1 or nb.pop() not in (1, n):
-        r.append(f"{pre}: bounds G1, G2, F need {n} values each (or 1 for all regions); got "
-                 f"{len(w.G1)}, {len(w.G2)}, {len(w.F)} - run `moto-brake design-gains`")
-    if r:
-        return r
-    alphas = w.alpha_star if len(w.alpha_star) == n else w.alpha_star * n
-    if kind == "gs_sosm" and len(set(alphas)) != 1:
+    elif kind == "gs_sosm" and len(set(w.alpha_star)) != 1:
         r.append(f"{pre}.alpha_star = {list(w.alpha_star)} must be one value for all regions "
                  "(GS-SOSM switches V only, (18))")
-    G1 = w.G1 if len(w.G1) == n else w.G1 * n
-    G2 = w.G2 if len(w.G2) == n else w.G2 * n
-    F = w.F if len(w.F) == n else w.F * n
-    skip = 1 if (kind != "sosm" and cfg.partition == "box") else 0  # Z1 runs (13)-(15)
-    for i in range(skip, n):
-        for fld, value, rule in sosm_violations(alphas[i], w.V[i], G1[i], G2[i], F[i], eq):
-            idx = 0 if (fld == "alpha_star" and len(w.alpha_star) == 1) else i
-            if fld == "bounds":
-                fld, idx, value = "G1", (i if len(w.G1) == n else 0), G1[i]
-            r.append(f"{pre}.{fld}[{idx}] = {value:g} {rule} "
-                     f"(region {i}: G1 = {G1[i]:.6g}, G2 = {G2[i]:.6g}, F = {F[i]:.6g})")
-    if kind == "fs_sosm" and not r:
-        vmax = max(F[i] / (alphas[i] * G1[i]) for i in range(skip, n))
-        for i in range(skip, n):
-            if not w.V[i] > vmax:
-                r.append(f"{pre}.V[{i}] = {w.V[i]:g} violates (17): V_i > V_Max = "
-                         f"max_j F_j/(alpha*_j G1_j) = {vmax:.6g}")
+    for fld in ("G1", "G2", "F"):
+        if len(getattr(w, fld)) not in (0, 1, n):
+            r.append(f"{pre}.{fld} has {len(getattr(w, fld))} values, needs none (from the "
+                     f"model), 1 or {n} (one per region)")
     o = w.outer
     if not o.G11 <= o.G21:
         r.append(f"{pre}.outer: need G11 <= G21 (8), got G11 = {o.G11:g}, G21 = {o.G21:g}")

@@ -54,7 +54,8 @@ DESIGN_COLUMNS = (  # header, width, format of one row of moto_brake_control.des
     ("alpha*", 8, lambda r: f"{r['alpha_star']:.3f}"),
     ("V_min", 11, lambda r: f"{r['V_min']:.1f}"),
     ("V", 11, lambda r: f"{r['V']:.1f}"),
-    ("  ok", 0, lambda r: "  yes" if r["ok"] else "  NO: " + r["reason"]),
+    ("certified", 10, lambda r: "yes" if r["ok"] else "no"),
+    ("certified D [1/s]", 18, lambda r: f"{r['D_max']:.3g}"),
 )
 
 

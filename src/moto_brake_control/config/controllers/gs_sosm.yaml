@@ -1,5 +1,5 @@
 # gs_sosm controller, ROS 2 parameters file: shared under /**, each wheel's under its node.
-# Bounds G1/G2/F written by `moto-brake design-gains` for roads dry_asphalt, slips [0, 0.25], |dlambda/dt| <= 0.00155 1/s.
+# Bounds G1/G2/F: computed from the model over design_envelope (`moto-brake design-gains`).
 # Region index 0 = fastest speed band (v > speed_bands[-1]). See docs/control.md.
 /**:
   ros__parameters:
@@ -21,14 +21,18 @@
     v_min_design: 3.0
     v_max_design: 40.0
     differentiator: {L: 200.0, g0: 0.0, g1: 0.0}
+    design_envelope:   # what (4)/(17)/(19) are checked over (bounds from the model): docs/control.md
+      roads: dry_asphalt
+      slip_min: 0.0
+      slip_max: 0.25
+      slip_rate: [1.0]
+      outer_slip_rate: 10.0
+      setpoint_accel: 0.0
 /moto/slip_controller_front:
   ros__parameters:
     T_max: 2500.0
     V: [6000.0, 6860.0, 1000.0, 350.0]
     alpha_star: [0.3]
-    G1: [0.01225, 0.0196, 0.0272222, 0.049]
-    G2: [0.0196, 0.0272222, 0.049, 0.163333]
-    F: [0.585077, 0.812607, 1.46269, 4.87564]
     outer:
       G11: 0.012249999999999999
       G21: 0.16333333333333333
@@ -41,9 +45,6 @@
     T_max: 1200.0
     V: [12000.0, 6000.0, 6000.0, 290.0]
     alpha_star: [0.45]
-    G1: [0.00934375, 0.01495, 0.0207639, 0.037375]
-    G2: [0.01495, 0.0207639, 0.037375, 0.124583]
-    F: [0.4174, 0.579723, 1.0435, 3.47834]
     outer:
       G11: 0.00934375
       G21: 0.12458333333333331
