@@ -1,4 +1,4 @@
-"""Controller configuration: shipped files, flat ROS names, refusals with the inequality."""
+"""Controller configuration: shipped files, flat ROS names, refusals naming field and rule."""
 import pytest
 import yaml
 
@@ -42,27 +42,31 @@ def test_the_parameters_file_has_a_section_per_wheel_node_and_refuses_the_old_la
         parameters_from_yaml(old)
 
 
-def test_violating_V_refused_with_inequality_and_numbers():
+def test_a_gain_the_theory_cannot_certify_is_accepted():
+    # (4)/(17)/(19) are a certificate over the design envelope (design.certify), not a
+    # refusal: the tested gains of the shipped files are far below what they ask
     cfg = load_controller_config("fs_sosm")
-    bad = cfg.replace_wheel("front", V=(cfg.front.V[0], 1.0) + cfg.front.V[2:])
-    reasons = validate_controller_config(bad)
-    assert any(r.startswith("fs_sosm.front.V[1] = 1 violates (17): V_i > ") for r in reasons), reasons
-    with pytest.raises(ControllerConfigError) as exc:
-        from moto_brake_control.config import check_controller_config
-        check_controller_config(bad, source="x.yaml")
-    assert isinstance(exc.value, ValueError)
-    assert "front.V[1] = 1 violates (17)" in str(exc.value)
-    # the number on the right-hand side is the bound computed from G1, G2, F
-    import re
-    rhs = float(re.search(r"\) = ([0-9.e+-]+) \(region", reasons[0]).group(1))
-    assert rhs > 1.0
+    low = cfg.replace_wheel("front", V=(cfg.front.V[0], 1.0) + cfg.front.V[2:])
+    assert validate_controller_config(low) == []
 
 
-def test_alpha_outside_interval_refused():
+def test_alpha_outside_the_law_refused():
     cfg = load_controller_config("sosm")
     bad = cfg.replace_wheel("rear", alpha_star=(1.5,))
-    r = validate_controller_config(bad)
-    assert r and r[0].startswith("sosm.rear.alpha_star[0] = 1.5 violates (4)")
+    assert validate_controller_config(bad) == ["rear.alpha_star[0] = 1.5 must be in (0, 1]"]
+
+
+def test_an_envelope_that_bounds_nothing_is_refused_one_line_per_rule():
+    import dataclasses
+    cfg = load_controller_config("fs_sosm")
+    env = dataclasses.replace(cfg.design_envelope, slip_min=0.3, slip_rate=(1.0, 2.0), roads=" ,")
+    assert validate_controller_config(cfg.replace(design_envelope=env)) == [
+        "design_envelope.slip_min = 0.3 must be below design_envelope.slip_max = 0.25",
+        "design_envelope.slip_rate has 2 values, needs 1 or 4 (one per region)",
+        "design_envelope.roads = ' ,' must name at least one road"]
+    bad = dataclasses.replace(cfg.design_envelope, slip_rate=(0.0,))
+    assert validate_controller_config(cfg.replace(design_envelope=bad)) == [
+        "design_envelope.slip_rate[0] = 0.0 must be in (0, 1e+06]"]
 
 
 def test_gs_requires_common_alpha():
@@ -83,8 +87,8 @@ def test_structural_refusals():
 
 
 def test_override_at_load_is_checked():
-    with pytest.raises(ControllerConfigError, match="violates"):
-        load_controller_config("gs_sosm", overrides={"rear.V": [1.0, 1.0, 1.0, 1.0]})
+    with pytest.raises(ControllerConfigError, match=r"rear.V\[0\] = -1.0 must be in"):
+        load_controller_config("gs_sosm", overrides={"rear.V": [-1.0, 1.0, 1.0, 1.0]})
 
 
 def test_a_node_refuses_the_old_names_with_the_new_one():

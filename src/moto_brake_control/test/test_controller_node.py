@@ -91,11 +91,12 @@ def remote_set(driver, name, value):
     return future.result().results[0]
 
 
-def test_a_gain_that_breaks_17_is_refused_with_the_inequality(driver):
+def test_a_gain_that_breaks_its_rule_is_refused_with_the_field_and_rule(driver):
+    # (a gain the design theory cannot certify is not refused: design.certify reports it)
     before = list(driver.ctrl.get_parameter("V").value)
-    result = remote_set(driver, "V", [1.0] * len(before))
+    result = remote_set(driver, "V", [0.0] * len(before))
     assert not result.successful
-    assert "(17)" in result.reason and "front" in result.reason
+    assert "V[0] = 0.0 must be in (0, 1e+07]" in result.reason
     assert list(driver.ctrl.get_parameter("V").value) == before
 
 
@@ -147,11 +148,11 @@ def test_stale_input_trips_the_watchdog_then_recovers(driver):
     assert back.mode == BrakeTorqueCommand.MODE_ACTIVE and not back.fault_flags & back.FAULT_STALE
 
 
-def test_gains_that_break_the_design_inequalities_are_refused_at_startup(rclpy_context):
-    with pytest.raises(StartupError, match=r"\(1[79]\)|\(4\)"):
+def test_a_modulation_outside_the_law_is_refused_at_startup(rclpy_context):
+    with pytest.raises(StartupError, match=r"alpha_star\[1\] = 1.5 must be in \(0, 1\]"):
         create_node("front", context=rclpy_context, parameter_overrides=[
             Parameter("config", value="fs_sosm"), Parameter("wheel_radius", value=R_FRONT),
-            Parameter("V", value=[1.0, 1.0, 1.0, 1.0])])
+            Parameter("alpha_star", value=[0.3, 1.5, 0.2, 0.1])])
 
 
 def test_rider_demand_topic_bounds_the_torque(driver):
