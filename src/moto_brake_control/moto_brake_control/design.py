@@ -209,8 +209,9 @@ def stated_bound_violations(vehicle, all_roads, cfg: ControllerConfig) -> list[s
                                             ("G2", b.G2, lambda x, m: x >= m, "below"),
                                             ("F", b.F, lambda x, m: x >= m, "below")):
                 stated = getattr(w, fld)
-                if stated and not holds(_per_region(stated, i), model * (1 - 1e-6)
-                                        if side == "below" else model * (1 + 1e-6)):
+                # a bound written with 6 significant digits (config_yaml) still holds
+                slack = 1e-5 if side == "above" else -1e-5
+                if stated and not holds(_per_region(stated, i), model * (1 + slack)):
                     idx = i if len(stated) > 1 else 0
                     reasons.append(
                         f"{cfg.controller}.{wheel}.{fld}[{idx}] = {_per_region(stated, i):g} "

@@ -76,7 +76,7 @@ def test_a_controller_period_other_than_the_scenarios_is_refused(capsys, tmp_pat
 
 
 def test_design_gains_refuses_a_bad_envelope_and_bad_vehicle_files(capsys, tmp_path):
-    assert "--slip-rate = nan must be finite" in refused(capsys, "design-gains", "fs_sosm",
+    assert "--slip-rate[0] = nan must be finite" in refused(capsys, "design-gains", "fs_sosm",
                                                           "--slip-rate", "nan")
     binary = tmp_path / "vehicle.yaml"
     binary.write_bytes(bytes(range(256)))
@@ -89,7 +89,7 @@ def test_design_gains_refuses_a_bad_envelope_and_bad_vehicle_files(capsys, tmp_p
 
 
 @pytest.mark.skipif(not REFERENCE.is_dir(), reason="no reference bag")
-def test_replay_check_refuses_a_gain_that_breaks_the_inequalities(capsys):
+def test_replay_check_refuses_a_gain_that_breaks_its_rule(capsys):
     err = refused(capsys, "replay-check", REFERENCE, "--wheel", "rear", "--set",
-                  "rear.V=[1.0, 1.0, 1.0, 1.0]")
-    assert "rear.V[0] = 1 violates (17)" in err and "--set rear.V" in err
+                  "rear.V=[-1.0, 1.0, 1.0, 1.0]")
+    assert "rear.V[0] = -1.0 must be in (0, 1e+07]" in err and "--set rear.V" in err

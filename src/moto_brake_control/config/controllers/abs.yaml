@@ -30,7 +30,7 @@
     v_max_design: 40.0
     differentiator: {L: 200.0, g0: 0.0, g1: 0.0}
     design_envelope:   # what (4)/(17)/(19) are checked over (bounds from the model): docs/control.md
-      roads: dry_asphalt
+      roads: dry_asphalt,wet_asphalt,dry_cobblestone,wet_cobblestone,snow,ice   # the road is unknown to abs
       slip_min: 0.0
       slip_max: 0.25
       slip_rate: [1.0]

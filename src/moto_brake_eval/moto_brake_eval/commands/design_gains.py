@@ -18,6 +18,7 @@ import argparse
 import dataclasses
 import sys
 
+from moto_brake_control.errors import ControllerConfigError
 from moto_brake_control.names import CONTROLLERS
 
 
@@ -44,11 +45,33 @@ def markdown_rows(cfg, certs, label: str) -> list[str]:
             + " |" for w in WHEELS]
 
 
+# the controller files of docs/control.md's certified-D table
+DOCS_TABLE = ("sosm", "gs_sosm", "fs_sosm", "abs")
+
+
+def certified_table(names=DOCS_TABLE) -> str:
+    """The certified-D table of docs/control.md: per shipped file and wheel, the largest
+    slip-rate bound D (1/s) its alpha*, V are certified for by (4)/(19)/(17), over the
+    model's bounds on the file's own envelope otherwise (roads, slips)."""
+    from moto_brake_control import design
+    from moto_brake_control.config import load_controller_config
+    from moto_brake_sim.params import load_roads, load_vehicle
+    vehicle, all_roads = load_vehicle(), load_roads()
+    rows = ["| certified D [1/s] | region 0 (>25) | 1 (18-25) | 2 (10-18) | 3 (<=10) |",
+            "|---|---|---|---|---|"]
+    for name in names:
+        cfg = load_controller_config(name)
+        roads, unknown = design.envelope_roads(cfg, all_roads)
+        if unknown:
+            raise ControllerConfigError(unknown, source=name)
+        rows += markdown_rows(cfg, design.certify(vehicle, roads, cfg), name)
+    return "\n".join(rows)
+
+
 def _handler(args) -> int:
     from moto_brake_control import design
     from moto_brake_control.config import (load_controller_config, resolve_config_path,
                                            validate_controller_config)
-    from moto_brake_control.errors import ControllerConfigError
     from moto_brake_eval.report import DESIGN_COLUMNS, format_table
     from moto_brake_sim.params import load_roads, load_vehicle
 
