@@ -1,14 +1,16 @@
 """Controller configuration: schema, YAML loading, validation, and the design envelope.
 
-Files in ``config/controllers/*.yaml`` use the ROS 2 parameter-file format::
+Files in ``config/controllers/*.yaml`` use the ROS 2 parameter-file format, what both
+wheels share under ``/**`` and each wheel's own under its node::
 
     /**:
       ros__parameters:
         controller: fs_sosm
         speed_bands: [10.0, 18.0, 25.0]
         differentiator: {L: 400.0}
-        front: {V: [...], alpha_star: [...], G1: [...], G2: [...], F: [...], T_max: 2000.0, ...}
-        rear:  {...}
+        design_envelope: {roads: dry_asphalt, slip_rate: [1.0], ...}
+    /moto/slip_controller_front:
+      ros__parameters: {V: [...], alpha_star: [...], T_max: 2000.0, ...}
 
 Nested keys flatten to dotted ROS parameter names (``front.V``, ``differentiator.L``),
 all scalars or homogeneous arrays, so a ``slip_controller`` node with a ``wheel``
@@ -19,7 +21,8 @@ Per-region lists are ordered like the regions: index 0 = outermost region = the
 fastest speed band (v > 25 m/s), matching ``SlipControllerState.region``.
 
 `validate_controller_config` is pure (no I/O): it returns every reason a config is
-refused, so the node can answer a ``set_parameters`` request with them.
+refused, so the node can answer a ``set_parameters`` request with them. The bounds of
+the design inequalities come from the model over ``design_envelope`` (`design`).
 """
 from __future__ import annotations
 

@@ -234,12 +234,18 @@ def check_stated_bounds(vehicle, all_roads, cfg: ControllerConfig,
 def envelope_text(cfg: ControllerConfig, region: int | None = None) -> str:
     """The envelope in words: roads, slips, D (of ``region``, or all), d2lambda*/dt2."""
     env = cfg.design_envelope
-    rates = (f"{env.slip_rate_of(region):g}" if region is not None or len(env.slip_rate) == 1
-             else "/".join(f"{d:g}" for d in env.slip_rate))
+    rates = "/".join(f"{d:g}" for d in env.slip_rate) if region is None else \
+        f"{env.slip_rate_of(region):g}"
     text = (f"roads {','.join(env.road_names)}, slips [{env.slip_min:g}, {env.slip_max:g}], "
             f"|dlambda/dt| <= {rates} 1/s")
     return text + (f", |d2lambda*/dt2| <= {env.setpoint_accel:g} 1/s^2"
                    if env.setpoint_accel else "")
+
+
+def _largest_d(V: float, per_f: float, b: RegionBounds, setpoint_accel: float) -> float:
+    """The largest D with V > per_f F, F = D (K_own + K_cross) + setpoint_accel."""
+    k = b.K_own + b.K_cross
+    return max(0.0, (V / per_f - setpoint_accel) / k) if k > 0 else math.inf
 
 
 @dataclass(frozen=True)
@@ -276,20 +282,18 @@ def certify(vehicle, roads, cfg: ControllerConfig) -> list[Certificate]:
         per_f = [v_min(a, b.G1, b.G2, 1.0) if ok else math.inf
                  for a, b, ok in zip(alphas, bounds, inside)]
         vmax_terms = [1.0 / (a * b.G1) for a, b in zip(alphas, bounds)]
-        vmax = max(t * b.F for t, b in zip(vmax_terms, bounds)) if cfg.controller == "fs_sosm"             else 0.0
+        vmax = (max(t * b.F for t, b in zip(vmax_terms, bounds))
+                if cfg.controller == "fs_sosm" else 0.0)
         for i, (a, b) in enumerate(zip(alphas, bounds)):
             V = w.V[i]
-            need = max(per_f[i] * b.F, vmax)
-            k = b.K_own + b.K_cross
-
-            def d_for(c: float) -> float:  # largest D with V > c (D K_j + setpoint_accel)
-                return max(0.0, (V / c - env.setpoint_accel) / k) if k > 0 else math.inf
-            d_max = d_for(per_f[i]) if inside[i] else 0.0
-            if cfg.controller == "fs_sosm" and inside[i]:
-                d_max = min([d_max] + [max(0.0, (V / t - env.setpoint_accel)
-                                           / (bj.K_own + bj.K_cross))
-                                       for t, bj in zip(vmax_terms, bounds)])
-            out.append(Certificate(wheel, b, a, V, need, env.slip_rate_of(b.region), d_max))
+            d_max = 0.0
+            if inside[i]:
+                d_max = _largest_d(V, per_f[i], b, env.setpoint_accel)
+                if cfg.controller == "fs_sosm":
+                    d_max = min([d_max] + [_largest_d(V, t, bj, env.setpoint_accel)
+                                           for t, bj in zip(vmax_terms, bounds)])
+            out.append(Certificate(wheel, b, a, V, max(per_f[i] * b.F, vmax),
+                                   env.slip_rate_of(b.region), d_max))
     return out
 
 

@@ -11,7 +11,7 @@ class ControllerConfigError(ValueError):
     """A controller configuration breaks a rule; ``reasons`` lists every violation.
 
     Each reason names the field, the value and the rule, e.g.
-    ``fs_sosm.front.V[1] = 800 violates (17): V_i > max(...) = 1234.5``.
+    ``front.alpha_star[1] = 1.5 must be in (0, 1]``.
     """
 
     def __init__(self, reasons, source: str = ""):
