@@ -44,8 +44,8 @@ def test_params_file_and_param_command(front_from_params_file):
     names = set(listed.stdout.split())
     assert {"V", "alpha_star", "outer.G11", "speed_bands", "wheel"} <= names
     assert not any(n.startswith(("front.", "rear.")) for n in names)  # its own wheel only
-    refused = cli("param", "set", NODE, "V", "[1.0, 1.0, 1.0, 1.0]")
-    assert refused.returncode == 1 and "violates" in refused.stderr
+    refused = cli("param", "set", NODE, "V", "[0.0, 1.0, 1.0, 1.0]")
+    assert refused.returncode == 1 and "V[0] = 0.0 must be in (0, 1e+07]" in refused.stderr
     accepted = cli("param", "set", NODE, "cutout_speed", "4.0")
     assert accepted.returncode == 0, accepted.stderr
     assert cli("param", "get", NODE, "cutout_speed").stdout.strip() == "4.0"
