@@ -37,7 +37,8 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
-from .config import CONDITION_EQ, WHEELS, ControllerConfig, DesignEnvelope, OuterConfig
+from .config import (CONDITION_EQ, NAMESPACE, WHEELS, ControllerConfig, DesignEnvelope,
+                     OuterConfig, node_name)
 from .config import envelope_violations as _envelope_violations
 from .errors import ControllerConfigError
 from .partition import SpeedBands
@@ -395,10 +396,16 @@ def certificate_rows(certs: list[Certificate]) -> list[dict]:
 
 def config_yaml(cfg: ControllerConfig, header: str = "") -> str:
     """The parameters file of `cfg` (loadable by `load_controller_config`, and by the nodes
-    through ``--params-file``): shared parameters under ``/**``, each wheel's under its node."""
+    through ``--params-file``): shared parameters under ``/**``, each wheel's under its node.
+    Bounds G1, G2, F not stated (the model's) are left out."""
     import yaml
     from .config import parameters_tree
     tree = parameters_tree(cfg)
+    for wheel in WHEELS:
+        own = tree[f"{NAMESPACE}/{node_name(wheel)}"]["ros__parameters"]
+        for fld in ("G1", "G2", "F"):
+            if not getattr(cfg.wheel(wheel), fld):
+                own.pop(fld, None)
     body = yaml.safe_dump(tree, sort_keys=False, default_flow_style=None, width=100)
     lines = [f"# {line}".rstrip() for line in header.strip().splitlines()] if header else []
     return "\n".join(lines + [body])

@@ -74,3 +74,13 @@ def test_the_docs_table_is_the_one_the_command_computes():
     doc = (ROOT / "docs" / "control.md").read_text()
     block = doc.split("<!-- generated: certified D -->\n")[1].split("<!-- end generated -->")[0]
     assert block.strip() == certified_table(), "run python scripts/certified_d.py"
+
+
+def test_a_proposal_written_for_an_envelope_loads_and_is_certified_for_it(capsys, tmp_path):
+    out = tmp_path / "proposed.yaml"
+    code, _, err = run(capsys, "design-gains", "gs_sosm", "--propose", "--slip-rate", "0.01",
+                       "--write", out)
+    assert code == 0, err
+    cfg = load_controller_config(out)
+    assert cfg.design_envelope.slip_rate == (0.01,) and not cfg.front.F
+    assert run(capsys, "design-gains", "gs_sosm", "--config", out, "--require-certified")[0] == 0
