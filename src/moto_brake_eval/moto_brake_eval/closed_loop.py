@@ -179,7 +179,7 @@ def run_offline(scenario, controller_config, vehicle=None, roads=None, validate:
     dt = float(scenario.dt)
     if validate:
         check_period(cfg, dt, source=f"scenario {getattr(scenario, 'name', '')}")
-        check_stated_bounds(cfg)
+        check_stated_bounds(cfg, f"controller {cfg.controller}")
     sim = Simulation(scenario, vehicle=vehicle, roads=roads)
     front, rear = make_controllers(cfg, sim.vehicle, dt, validate)
     rec = RunRecord(scenario=str(getattr(scenario, "name", "")), controller=cfg.controller,
@@ -379,7 +379,7 @@ def nominal_vehicle():
     return vehicle
 
 
-def check_stated_bounds(cfg) -> None:
+def check_stated_bounds(cfg, source: str = "") -> None:
     """Refuse `cfg` if the bounds G1, G2, F it states contradict the design model (the
     nominal vehicle file and roads.yaml) over its design envelope
     (`moto_brake_control.design.stated_bound_violations`); a file stating none uses the
@@ -387,7 +387,7 @@ def check_stated_bounds(cfg) -> None:
     from moto_brake_control import design
     from moto_brake_sim.params import load_roads
     if any(w.G1 or w.G2 or w.F for w in (cfg.front, cfg.rear)):
-        design.check_stated_bounds(nominal_vehicle(), load_roads(), cfg)
+        design.check_stated_bounds(nominal_vehicle(), load_roads(), cfg, source)
 
 
 def _make_estimators(sim, cfg, rec: RunRecord, model_vehicle) -> tuple:

@@ -110,8 +110,12 @@ def check_run(scenario: str, controller: str) -> None:
     from moto_brake_control.config import check_period, load_controller_config
     from moto_brake_sim.scenario import load_scenario
 
-    check_period(load_controller_config(controller), load_scenario(scenario).dt,
+    from moto_brake_eval.closed_loop import check_stated_bounds
+
+    cfg = load_controller_config(controller)
+    check_period(cfg, load_scenario(scenario).dt,
                  source=f"controller {controller} in scenario {scenario}")
+    check_stated_bounds(cfg, source=f"controller {controller}")
 
 
 def recorder_arguments(bag: Path, namespace: str, realtime_priority: int = 0) -> list[str]:

@@ -55,7 +55,8 @@ def test_a_file_with_bounds_fitted_to_its_gains_is_refused_in_one_line(capsys, t
     fitted.write_text(text.replace("    alpha_star: [0.45]\n", "    alpha_star: [0.45]\n"
                                    "    G1: [0.00934375]\n    G2: [0.01495]\n    F: [14.9456]\n"))
     for argv in (("design-gains", "sosm", "--config", fitted),
-                 ("simulate", "paper_steps", "--offline", "--config", fitted)):
+                 ("simulate", "paper_steps", "--offline", "--config", fitted),
+                 ("launch", "paper_steps", "--controller", fitted)):  # before a process starts
         code, _, err = run(capsys, *argv)
         assert code == 2 and len(err.splitlines()) == 1
         assert "sosm.rear.F[0] = 14.9456 is below the model's bound " in err
