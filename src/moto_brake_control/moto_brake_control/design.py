@@ -45,8 +45,6 @@ from .partition import SpeedBands
 from .schema import specs
 from .sosm import best_alpha, v_min
 
-Envelope = DesignEnvelope   # the envelope is a block of the controller file (config.py)
-
 # the grid phi's coefficients are maximised over: speeds per band, slips per wheel
 N_SPEED = 6
 N_SLIP = 26
@@ -210,9 +208,11 @@ def stated_bound_violations(vehicle, all_roads, cfg: ControllerConfig) -> list[s
                                             ("G2", b.G2, lambda x, m: x >= m, "below"),
                                             ("F", b.F, lambda x, m: x >= m, "below")):
                 stated = getattr(w, fld)
+                if len(stated) not in (1, cfg.n_regions):
+                    continue    # a shape validate_controller_config refuses
                 # a bound written with 6 significant digits (config_yaml) still holds
                 slack = 1e-5 if side == "above" else -1e-5
-                if stated and not holds(_per_region(stated, i), model * (1 + slack)):
+                if not holds(_per_region(stated, i), model * (1 + slack)):
                     idx = i if len(stated) > 1 else 0
                     reasons.append(
                         f"{cfg.controller}.{wheel}.{fld}[{idx}] = {_per_region(stated, i):g} "

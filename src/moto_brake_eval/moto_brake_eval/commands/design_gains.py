@@ -94,7 +94,7 @@ def _handler(args) -> int:
     if unknown:
         print(f"moto-brake design-gains: {'; '.join(unknown)}", file=sys.stderr)
         return 2
-    reasons = validate_controller_config(cfg) + design.stated_bound_violations(
+    reasons = validate_controller_config(cfg) or design.stated_bound_violations(
         vehicle, all_roads, cfg)
     if reasons:
         raise ControllerConfigError(reasons, source=str(path))
