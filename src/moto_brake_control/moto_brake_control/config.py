@@ -86,7 +86,7 @@ class WheelConfig:
 
 # D of the design envelope: the slip moved by a 0.05 step of the paper's set-point protocol
 # (Sec. V) within 50 ms, i.e. the rate of the set-point tracking the law is there for; the
-# physical limit of any braking state, h (T_max + r Fz mu) by (26)/(35), is tens of 1/s
+# physical limit of any braking state, h (T_max + r Fz mu) by (26)/(35), is 10-1000 1/s
 DEFAULT_SLIP_RATE = 1.0
 
 
