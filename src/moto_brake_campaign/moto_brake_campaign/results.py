@@ -12,8 +12,10 @@ Layout of ``DIR``:
   and flushed as each case completes; folded into a part every ``batch`` rows and at
   the end. A kill loses at most the cases in flight (a torn last line is ignored).
 
-`read_results` joins parts and journal (a case stored twice - killed between writing a
-part and clearing the journal - counts once), sorted by case id.
+`read_results` joins parts and journal, sorted by case id; a case stored twice counts
+once, by its newest row: killed between writing a part and clearing the journal (the same
+row twice), or a ``failed`` / ``timed-out`` case that a resumed run ran again (parts are
+numbered in write order and the journal comes after them, so the retry's row wins).
 """
 from __future__ import annotations
 
@@ -100,8 +102,12 @@ class ResultStore:
         # kept open for the store's life: one flushed line per finished case
         self._journal = open(self.journal_path, "a", encoding="utf-8")
 
-    def done_ids(self) -> set[int]:
-        return set(read_results(self.dir).column("case_id").to_pylist())
+    def stored_statuses(self) -> dict[int, str]:
+        """Case id -> status of its stored row (the newest one where a case was run
+        again: `read_results` keeps the last)."""
+        table = read_results(self.dir)
+        return dict(zip(table.column("case_id").to_pylist(),
+                        table.column("status").to_pylist()))
 
     def add(self, row: dict) -> None:
         self._journal.write(json.dumps(row, allow_nan=True) + "\n")

@@ -6,7 +6,10 @@ health checks listens on 127.0.0.1 too), started and stopped here; with
 ``scheduler="tcp://HOST:PORT"`` an existing cluster (its workers need only the installed
 packages: a case carries the resolved scenario, vehicle and controller YAML). ``serial``
 runs in this process (tests, debugging). Rows go to the `ResultStore` as cases finish,
-so a re-run resumes and a kill loses only the cases in flight.
+so a re-run resumes and a kill loses only the cases in flight. A resumed run skips the
+cases stored ``ok`` and runs the ``failed`` and ``timed-out`` ones again (a kill, a lost
+worker, an overloaded machine or a fixed bug may have caused them); their new rows replace
+the stale ones.
 """
 from __future__ import annotations
 
@@ -32,9 +35,10 @@ _ADDRESS = re.compile(r"^tcp://[^\s:/]+:\d{1,5}$")
 @dataclass
 class RunSummary:
     total: int
-    skipped: int       # stored before this run
+    skipped: int       # stored ok before this run
     ran: int
     statuses: dict
+    retried: int = 0   # stored failed / timed-out before this run, run again
 
 
 def check_scheduler(address: str) -> str:
@@ -105,8 +109,10 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, scheduler: str | None 
     """Run the missing cases of ``spec`` into ``out_dir``; returns counts by status."""
     cases = generate(spec)
     store = ResultStore(out_dir, spec, len(cases), batch=batch or 50)
-    done = store.done_ids()
-    todo = [c for c in cases if c.case_id not in done]
+    stored = store.stored_statuses()
+    # resume: only an ok row is final; a failed / timed-out case runs again
+    todo = [c for c in cases if stored.get(c.case_id) != "ok"]
+    retried = sum(1 for c in todo if c.case_id in stored)
     statuses: dict = {}
     bar = _progress(len(cases), len(cases) - len(todo), progress)
 
@@ -140,4 +146,5 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, scheduler: str | None 
     finally:
         bar.close()
         store.close()
-    return RunSummary(len(cases), len(cases) - len(todo), sum(statuses.values()), statuses)
+    return RunSummary(len(cases), len(cases) - len(todo), sum(statuses.values()), statuses,
+                      retried)

@@ -6,13 +6,15 @@ import math
 import pyarrow.parquet as pq
 import pytest
 from campaign_specs import SHORT
-from moto_brake_campaign.case import run_case
+from moto_brake_campaign.case import base_row, run_case
 from moto_brake_campaign.cases import generate
+from moto_brake_campaign.report import summarise
 from moto_brake_campaign.results import (
     ResultStore,
     comparable_rows,
     read_results,
     schema,
+    to_table,
 )
 from moto_brake_campaign.runner import run_campaign
 from moto_brake_campaign.spec import load_spec
@@ -79,6 +81,37 @@ def test_resume_skips_stored_cases_and_loses_only_those_in_flight(write_spec, tm
     resumed = read_results(tmp_path / "out")
     run_campaign(spec, tmp_path / "fresh", serial=True, progress=False)
     assert _rows(resumed) == _rows(read_results(tmp_path / "fresh"))
+
+
+@pytest.mark.parametrize("in_part", [False, True], ids=["journal", "part"])
+def test_resume_retries_the_failed_and_timed_out_cases_only(write_spec, tmp_path, in_part):
+    spec = load_spec(write_spec(SHORT))
+    cases = generate(spec)
+    truth = [run_case(c) for c in cases]
+    stale = list(truth)
+    stale[3] = {**base_row(cases[3]), "message": "ModelError: boom"}
+    stale[5] = {**base_row(cases[5]), "status": "timed-out", "message": "over timeout_s"}
+    store = ResultStore(tmp_path / "out", spec, len(cases), batch=100)
+    for row in stale:
+        store.add(row)
+    if in_part:
+        store.close()                     # the earlier run ended: rows folded into a part
+    else:
+        store._journal.close()            # killed: the rows are in the journal only
+    before = summarise(read_results(tmp_path / "out"))["controllers"]
+    assert sum(c["failed"] for c in before.values()) == 2
+    ran = []
+    res = run_campaign(spec, tmp_path / "out", serial=True, progress=False,
+                       run=lambda c: ran.append(c.case_id) or run_case(c))
+    assert ran == [3, 5]
+    assert (res.skipped, res.ran, res.retried, res.statuses) == (10, 2, 2, {"ok": 2})
+    table = read_results(tmp_path / "out")
+    assert table.column("case_id").to_pylist() == list(range(12))   # each case once
+    assert _rows(table) == _rows(to_table(truth, schema(spec)))
+    summary = summarise(table)
+    assert summary["status"] == {"ok": 12} and summary["failed_cases"] == []
+    assert all(c["failed"] == 0 and c["timed_out"] == 0 for c in summary["controllers"].values())
+    assert run_campaign(spec, tmp_path / "out", serial=True, progress=False).ran == 0
 
 
 def test_torn_journal_line_is_the_case_in_flight(write_spec, tmp_path):

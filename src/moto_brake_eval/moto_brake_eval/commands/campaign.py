@@ -85,8 +85,9 @@ def _run(args) -> int:
               f"{args.out} (run the same command again to resume)", file=sys.stderr)
         return 130
     counts = ", ".join(f"{k} {v}" for k, v in sorted(res.statuses.items())) or "nothing to run"
+    retried = f", {res.retried} of them failed or timed out before" if res.retried else ""
     print(f"{spec.name}: {res.total} cases, {res.skipped} stored before, ran {res.ran} "
-          f"({counts}) in {time.perf_counter() - t0:.1f} s -> {args.out}")
+          f"({counts}{retried}) in {time.perf_counter() - t0:.1f} s -> {args.out}")
     return 0
 
 
