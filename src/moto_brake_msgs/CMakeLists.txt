@@ -36,6 +36,7 @@ set(msg_files
   "msg/VehicleState.msg"
   "msg/SimulatorStatus.msg"
   "msg/ObserverProgress.msg"
+  "msg/RiderDemand.msg"
 )
 
 rosidl_generate_interfaces(${PROJECT_NAME}

@@ -52,6 +52,15 @@ def rider_demand(torque: float) -> float:
     return x if math.isfinite(x) and x >= 0.0 else math.nan
 
 
+def rider_for(external: float, scenario: float) -> float:
+    """The demand the law gets for a sample: an external rider's (``rider_demand/<wheel>``,
+    the latest, already through `rider_demand`) while it carries one, else the scenario's
+    for that sample (``rider_profile/<wheel>``; NaN: none). The person on the lever wins
+    over a simulated one, as a person's set-point beats the scenario's; an external
+    negative or non-finite demand hands back to the scenario's."""
+    return external if external == external else scenario
+
+
 def state_flags(law_flags: int, watchdog_flags: int, setpoint_refused: bool,
                 rejected_new: bool) -> int:
     """The fault bits of a published state: the law's; ``watchdog_flags`` (FAULT_STALE of

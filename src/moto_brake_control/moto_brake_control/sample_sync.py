@@ -20,6 +20,13 @@ With estimation (``needs_imu``) a sample also needs the IMU of sample ``k`` and,
 ``speed_source: estimated`` (``needs_vehicle`` false), no measured vehicle speed; the
 other wheel's speed comes with this wheel's (one ``WheelSpeeds`` carries both).
 
+The scenario's rider demand (``RiderDemand``, the simulator's ``rider_profile/<wheel>``)
+comes in spans like the set-points: with ``sync_rider`` a sample also needs a demand
+whose span covers it (``ControllerInput.rider``, NaN: no rider), and a rider span from
+sample 0 opens a run as the simulator's first set-point span does; without, the newest
+demand received is used (NaN before any). An external rider's ``rider_demand/<wheel>``
+(latest value) is not paired: the node applies it (`input_check.rider_for`).
+
 Older incomplete samples are dropped once a newer one completes: a controller never
 answers a sample out of order. A set-point span from sample 0 (the simulator's first of
 a run), or a topic whose index goes back to 0 after later samples, starts a new run (the
@@ -77,6 +84,8 @@ class ControllerInput:
     other_valid: bool = False
     imu: tuple | None = None
     vehicle_valid: bool = True
+    # the scenario's rider demand for this sample [N m] (NaN: none)
+    rider: float = math.nan
 
 
 class SampleAssembler:
@@ -86,8 +95,13 @@ class SampleAssembler:
     MAX_SPANS = 64    # set-point spans kept (a per-sample sender fills one per sample)
 
     def __init__(self, sync_setpoint: bool, default_setpoint: float = 0.0,
-                 on_restart=None, needs_vehicle: bool = True, needs_imu: bool = False):
+                 on_restart=None, needs_vehicle: bool = True, needs_imu: bool = False,
+                 sync_rider: bool = False):
         self.sync_setpoint = sync_setpoint
+        self.sync_rider = sync_rider
+        self.latest_rider = math.nan
+        # (first, last, torque) of the scenario's rider demand, oldest first
+        self._rider_spans: list[tuple[int, int, float]] = []
         self.needs_vehicle = needs_vehicle
         self.needs_imu = needs_imu
         self.on_restart = on_restart
@@ -127,6 +141,7 @@ class SampleAssembler:
             self.last_answered = -1
             self._pending.clear()
             self._spans = [span for span in self._spans if span[0] <= sample]
+            self._rider_spans = [span for span in self._rider_spans if span[0] <= sample]
         else:
             self.reset()  # sample 0 again: a new run
             if self.on_restart is not None:
@@ -206,6 +221,38 @@ class SampleAssembler:
         self._spans.append((sample, last, slip, self._arrivals, valid))
         return self._complete_newest(sample, last)
 
+    def rider(self, sample: int, torque: float, last_sample: int | None = None):
+        """The scenario's rider demand ``torque`` [N m] (NaN: none) for samples ``sample ..
+        last_sample`` (just ``sample`` if not later)."""
+        if sample > MAX_SAMPLE:
+            self.rejected += 1
+            return None
+        self.latest_rider = torque
+        if not self.sync_rider:
+            return None
+        last = sample if last_sample is None or last_sample < sample else \
+            min(last_sample, MAX_SAMPLE)
+        if sample == 0 or last <= self.last_answered:
+            # as a set-point span: from sample 0 the simulator's first of a run, unless it
+            # is this run's first rider message (a late one)
+            opens_run = sample == 0 and "rider" in self._latest
+            if not self._restart_if_new_run(sample, "rider", opens_run=opens_run) and \
+                    last <= self.last_answered:
+                return None
+        else:
+            self._stepped_back("rider", sample)
+        if len(self._rider_spans) >= self.MAX_SPANS:
+            del self._rider_spans[0]
+        self._rider_spans.append((sample, last, torque))
+        return self._complete_newest(sample, last)
+
+    def _rider_for(self, sample: int) -> float | None:
+        """The newest scenario demand received that covers ``sample`` (None: none yet)."""
+        for first, last, torque in reversed(self._rider_spans):
+            if first <= sample <= last:
+                return torque
+        return None
+
     def _complete_newest(self, first: int, last: int | None):
         """The newest waiting sample in ``first .. last`` (None: no end) that is complete
         now (answers go in order: older ones drop)."""
@@ -230,6 +277,9 @@ class SampleAssembler:
         if slot[1] is None or (slot[3] is None and self.needs_vehicle) or \
                 (slot[7] is None and self.needs_imu):
             return None
+        rider = self.latest_rider if not self.sync_rider else self._rider_for(sample)
+        if rider is None:
+            return None
         if self.sync_setpoint:
             span = self._setpoint_for(sample)
             if span is None:
@@ -239,6 +289,8 @@ class SampleAssembler:
                 self._spans = [s for s in self._spans if s[1] >= sample]
         else:
             setpoint, setpoint_ok = self.latest_setpoint, self.latest_setpoint_valid
+        if self.sync_rider and self._rider_spans and self._rider_spans[0][1] < sample:
+            self._rider_spans = [s for s in self._rider_spans if s[1] >= sample]
         for k in [k for k in self._pending if k <= sample]:
             del self._pending[k]
         self.last_answered = sample
@@ -250,11 +302,12 @@ class SampleAssembler:
             valid = slot[2] and slot[4]
         return ControllerInput(sample, slot[0], slot[1], vehicle, setpoint,
                                valid and setpoint_ok, slot[2], slot[5], slot[6], slot[7],
-                               vehicle_valid)
+                               vehicle_valid, rider)
 
     def reset(self) -> None:
         """A new run: pending samples and spans go; a person's set-point stays."""
         self.last_answered = -1
         self._pending.clear()
         self._spans.clear()
+        self._rider_spans.clear()
         self._latest.clear()

@@ -47,7 +47,8 @@ def params_file(controller: str) -> str:
 def run_actions(context) -> list:
     """The nodes of one run, from the launch arguments' values."""
     from moto_brake_control.names import WHEELS
-    from moto_brake_eval.launch import RUN_TOPICS, controller_parameters, realtime_parameters
+    from moto_brake_eval.launch import (RIDER_TOPICS, RUN_TOPICS, controller_parameters,
+                                        realtime_parameters)
 
     value = {name: LaunchConfiguration(name).perform(context) for name in ARGUMENTS}
     namespace, mode, record = value["namespace"], value["mode"], value["record"]
@@ -69,7 +70,8 @@ def run_actions(context) -> list:
                      "exit_on_finish": True, "extra_subscribers": 1 if record else 0,
                      **realtime["simulator"]}]))
     if record:
-        topics = [f"{namespace.rstrip('/')}/{t}" for t in RUN_TOPICS] + ["/clock"]
+        topics = [f"{namespace.rstrip('/')}/{t}" for t in RUN_TOPICS + RIDER_TOPICS] + \
+            ["/clock"]
         actions.append(ExecuteProcess(
             cmd=["ros2", "bag", "record", "-s", "mcap", "-o", record, *topics],
             name="recorder", output="screen"))

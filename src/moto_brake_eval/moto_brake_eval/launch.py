@@ -17,12 +17,32 @@ from typing import Callable
 from moto_brake_control.names import WHEELS
 from moto_brake_eval.processes import ProcessGroup
 from moto_brake_ros.services import call_idempotent
+from moto_brake_ros.topics import RIDER_DEMAND, RIDER_PROFILE, per_wheel
 
 # Topics of one run, relative to the namespace (plus /clock): what a recorder must hold.
 RUN_TOPICS = ("wheel_speeds", "vehicle_speed", "imu", "vehicle_state", "slip_setpoint/front",
               "slip_setpoint/rear", "brake_torque/front", "brake_torque/rear",
               "controller_state/front", "controller_state/rear", "controller_config/front",
               "controller_config/rear", "status")
+# The rider's demand (docs/ros-interface.md): the scenario's, published when it has a
+# rider: profile, and an external rider's; a recorder takes them as they appear.
+RIDER_TOPICS = tuple(per_wheel(name, w) for name in (RIDER_PROFILE, RIDER_DEMAND)
+                     for w in WHEELS)
+
+
+def run_topics(scenario: str | None = None) -> list[str]:
+    """The topics a recorder of a run of ``scenario`` must have subscribed before it starts:
+    `RUN_TOPICS`, and the scenario's rider demand where it has one."""
+    from moto_brake_sim.nodes.rider import has_rider
+    from moto_brake_sim.scenario import load_scenario
+
+    rider = False
+    if scenario:
+        try:
+            rider = has_rider(load_scenario(scenario))
+        except Exception:   # a scenario that does not load: the simulator's process says why
+            pass
+    return [*RUN_TOPICS, *(per_wheel(RIDER_PROFILE, w) for w in WHEELS if rider)]
 
 
 class LaunchError(RuntimeError):
@@ -185,7 +205,7 @@ def launch(scenario: str, controller: str, mode: str = "lockstep", record: Path 
 
         if record is not None:
             say("waiting for the recorder to subscribe to the run's topics ...")
-            topics = [f"{namespace}/{t}" for t in RUN_TOPICS] + ["/clock"]
+            topics = [f"{namespace}/{t}" for t in run_topics(scenario)] + ["/clock"]
             spin_until(lambda: all_subscribed(node, topics, "recorder"), discovery_timeout,
                        "the recorder's subscriptions")
         client = node.create_client(Trigger, f"{namespace}/simulator/start")

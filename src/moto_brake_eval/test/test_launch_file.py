@@ -124,7 +124,7 @@ def test_its_arguments_are_those_of_moto_brake_launch(installed_launch_file):
 ])
 def test_every_package_executable_and_parameters_file_resolves(installed_launch_file, values):
     from moto_brake_control.names import WHEELS
-    from moto_brake_eval.launch import RUN_TOPICS
+    from moto_brake_eval.launch import RIDER_TOPICS, RUN_TOPICS
     from moto_brake_eval.processes import find_executable
     from moto_brake_sim.params import load_vehicle, wheel_radii
 
@@ -163,4 +163,4 @@ def test_every_package_executable_and_parameters_file_resolves(installed_launch_
     (recorder,) = processes
     cmd = recorder["cmd"]
     assert cmd[:7] == ["ros2", "bag", "record", "-s", "mcap", "-o", values["record"]]
-    assert cmd[7:] == [f"/moto/{t}" for t in RUN_TOPICS] + ["/clock"]
+    assert cmd[7:] == [f"/moto/{t}" for t in RUN_TOPICS + RIDER_TOPICS] + ["/clock"]

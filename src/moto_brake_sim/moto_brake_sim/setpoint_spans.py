@@ -13,6 +13,10 @@ by index. Two rules make that safe:
   out again with the next sample. Joining is counted by the publisher's matches, not by
   its readers: a restarted controller can match before its dead predecessor is unmatched.
 
+The scenario's rider demand (`rider:` profiles, RiderDemand.msg) goes out by the same
+rules (`RiderSpans`); a wheel without a rider profile gets one NaN span (no rider) for the
+whole run.
+
 No ROS here: the node publishes what `due` returns.
 """
 from __future__ import annotations
@@ -29,8 +33,19 @@ class SetpointSpan(NamedTuple):
     slip: float
 
 
+class RiderSpan(NamedTuple):
+    """One rider-demand message: ``wheel`` demands ``torque`` [N m] (NaN: no rider) for
+    samples ``sample`` ... ``last_sample``."""
+    wheel: int
+    sample: int
+    last_sample: int
+    torque: float
+
+
 class SetpointSpans:
     """The set-point messages of a run of ``sim`` (a `moto_brake_sim.simulation.Simulation`)."""
+
+    kind, span = "setpoint", SetpointSpan   # the scenario profile and the message's tuple
 
     def __init__(self, sim: Any = None) -> None:
         self._matches = [0, 0]
@@ -50,18 +65,25 @@ class SetpointSpans:
             self.last[wheel] = -1
         self._matches[wheel] = matches
 
-    def due(self, k: int, setpoints: tuple[float, float]) -> list[SetpointSpan]:
-        """The messages to send with sample ``k``, whose set-points are ``setpoints``
-        (front, rear), in the order to send them."""
-        sim = self.sim
+    def due(self, k: int, setpoints: tuple[float, float]) -> list:
+        """The messages to send with sample ``k``, whose set-points (or rider demands) are
+        ``setpoints`` (front, rear), in the order to send them."""
+        sim, kind, span = self.sim, self.kind, self.span
         out = []
-        for wheel, slip in enumerate(setpoints):
+        for wheel, value in enumerate(setpoints):
             if k <= self.last[wheel]:
                 continue
-            last = self.last[wheel] = sim.setpoint_last_sample(wheel)
-            out.append(SetpointSpan(wheel, k, last, slip))
+            last = self.last[wheel] = sim.profile_last_sample(kind, wheel)
+            out.append(span(wheel, k, last, value))
             if k == 0 and last == 0 and sim.samples_left() > 1:
-                profile = sim.scenario.setpoint_r if wheel else sim.scenario.setpoint_f
-                last = self.last[wheel] = sim.setpoint_last_sample(wheel, 1)
-                out.append(SetpointSpan(wheel, 1, last, profile(sim.dt)))
+                profile = sim.profile_of(kind, wheel)
+                last = self.last[wheel] = sim.profile_last_sample(kind, wheel, 1)
+                out.append(span(wheel, 1, last, profile(sim.dt)))
         return out
+
+
+class RiderSpans(SetpointSpans):
+    """The rider-demand messages of a run (`SetpointSpans`' rules, the ``rider:``
+    profiles)."""
+
+    kind, span = "rider", RiderSpan

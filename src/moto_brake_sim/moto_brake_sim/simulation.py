@@ -125,9 +125,19 @@ class Simulation:
         """Last sample index from ``k`` (default: the current sample) on whose set-point
         equals sample ``k``'s (wheel 0: front, 1: rear), at most the run's last sample:
         what a set-point message covers."""
-        profile = self.scenario.setpoint_r if wheel else self.scenario.setpoint_f
+        return self.profile_last_sample("setpoint", wheel, k)
+
+    def profile_of(self, kind: str, wheel: int):
+        """The scenario's ``kind`` profile (``setpoint`` or ``rider``) of ``wheel``; None:
+        the scenario has none (a rider profile is optional)."""
+        return getattr(self.scenario, f"{kind}_{'r' if wheel else 'f'}")
+
+    def profile_last_sample(self, kind: str, wheel: int, k: int | None = None) -> int:
+        """`setpoint_last_sample` for the ``kind`` profile (a wheel without one: the run's
+        last sample)."""
+        profile = self.profile_of(kind, wheel)
         k, dt = (self.k if k is None else k), self.dt
-        change = profile.next_change(k * dt)
+        change = profile.next_change(k * dt) if profile is not None else None
         if change is None:
             return self._k_max
         value = profile(k * dt)

@@ -2,7 +2,9 @@
 
 Subscribes (relative to the node namespace, default ``/moto``):
   ``wheel_speeds`` (WheelSpeeds), ``vehicle_speed`` (VehicleSpeed),
-  ``slip_setpoint/<wheel>`` (SlipSetpoint)
+  ``slip_setpoint/<wheel>`` (SlipSetpoint), ``rider_profile/<wheel>`` (RiderDemand: the
+  scenario's rider demand, spans), ``rider_demand/<wheel>`` (std_msgs/Float64: an
+  external rider, the latest; it wins while it carries a demand, `input_check.rider_for`)
 Publishes, per answered sample:
   ``brake_torque/<wheel>`` (BrakeTorqueCommand), ``controller_state/<wheel>`` (SlipControllerState)
 All five are taken or published as raw CDR (:mod:`moto_brake_ros.wire`).
@@ -18,7 +20,9 @@ values become the defaults), the shared entries of
 :data:`moto_brake_control.config.PARAMETERS` (``controller``, ``speed_bands``, ...) and its
 own wheel's by their short names (``V``, ``alpha_star``, ``outer.G11``, ...; the other
 wheel's are not this node's), ``wheel_radius`` (required, > 0),
-``sync_setpoint``, ``default_setpoint``, ``stale_timeout``, ``realtime_priority`` and
+``sync_setpoint``, ``sync_rider`` (answer a sample only with the scenario's rider demand
+for it; launch and graph set it for a scenario with a ``rider:`` profile),
+``default_setpoint``, ``stale_timeout``, ``realtime_priority`` and
 ``cpu_dma_latency`` (:mod:`moto_brake_ros.scheduling`). Gains that break (4)/(17)/(19)
 are refused at start-up (exit status 2) and at ``set_parameters`` (the reason says which
 inequality).
@@ -63,8 +67,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from std_msgs.msg import Float64, String
 
-from moto_brake_msgs.msg import (BrakeTorqueCommand, SimulatorStatus, SlipControllerState,
-                                 SlipSetpoint, VehicleSpeed, WheelSpeeds)
+from moto_brake_msgs.msg import (BrakeTorqueCommand, RiderDemand, SimulatorStatus,
+                                 SlipControllerState, SlipSetpoint, VehicleSpeed, WheelSpeeds)
 from moto_brake_control import baseline_config
 from moto_brake_control.config import (PARAMETERS, ControllerConfig,
                                        config_from_parameters, load_controller_config,
@@ -78,7 +82,7 @@ from moto_brake_control.node_estimation import (ESTIMATE_FIELDS, SPEED_SOURCES,
                                                  NodeEstimation, estimate_fields,
                                                  estimation_parameter_specs, no_estimate,
                                                  runs_estimation, vehicle_from_parameters)
-from moto_brake_control.input_check import SetpointGate, rider_demand, state_flags
+from moto_brake_control.input_check import SetpointGate, rider_demand, rider_for, state_flags
 from moto_brake_control.sample_sync import SampleAssembler
 from moto_brake_control.replay import config_document
 from moto_brake_control.watchdog import SampleWatchdog
@@ -88,6 +92,7 @@ from moto_brake_ros.parameters import accept_integers, declare, descriptor, make
 from moto_brake_ros.intra import IntraProcess, Refusals, make_publisher, make_subscription
 from moto_brake_ros.qos import control_qos, controller_output_qos, status_qos
 from moto_brake_ros.runner import StartupError, run_nodes
+from moto_brake_ros.topics import RIDER_DEMAND, RIDER_PROFILE, per_wheel
 from moto_brake_ros.wire import HEADER_FIELDS, WHEELS, FlatCodec
 
 # the tuples _publish builds, field by field (nodes.wire refuses a message that differs)
@@ -141,6 +146,11 @@ class SlipControllerNode(Node):
                 "answer a sample only with the set-point published for it (lockstep with "
                 "the simulator's set-points); false: use the latest set-point received",
                 read_only=True)).value
+        self.sync_rider = self.declare_parameter(
+            "sync_rider", False, make_descriptor(
+                "answer a sample only with the scenario's rider demand published for it "
+                "(rider_profile/<wheel>; launch and graph set it for a scenario with a "
+                "rider: profile); false: the latest received", read_only=True)).value
         default_setpoint = declare(self, "default_setpoint", 0.1, make_descriptor(
             "set-point used before any is received (sync_setpoint false)", 0.0, 0.99,
             read_only=True))
@@ -179,7 +189,8 @@ class SlipControllerNode(Node):
         self.sync = SampleAssembler(self.sync_setpoint, default_setpoint,
                                     on_restart=self._new_run,
                                     needs_vehicle=self.speed_source == "measured",
-                                    needs_imu=self.estimation is not None)
+                                    needs_imu=self.estimation is not None,
+                                    sync_rider=self.sync_rider)
         self.setpoints = SetpointGate()
         self.add_on_set_parameters_callback(self._on_set_parameters)
         accept_integers(self)  # `ros2 param set ... V "[6000, 3430, 1000, 490]"`
@@ -231,10 +242,19 @@ class SlipControllerNode(Node):
             self, intra, SlipSetpoint, f"slip_setpoint/{self.wheel}",
             lambda m: self._on_setpoint(m[s_k], m[s_slip], m[s_last]), qos, codec=sp,
             on_reject=reject)
-        # the rider's brake demand [N m] (the latest; NaN until one arrives, or after a
-        # negative or non-finite one: no rider, the controller may use up to T_max)
+        # the scenario's rider demand, spans paired by sample index like the set-points
+        rd = FlatCodec(RiderDemand)
+        r_k, r_torque, r_last = (rd.index(f) for f in ("sample", "torque", "last_sample"))
+        make_subscription(
+            self, intra, RiderDemand, per_wheel(RIDER_PROFILE, self.wheel),
+            lambda m: self._on_input(self.sync.rider(m[r_k], rider_demand(m[r_torque]),
+                                                     m[r_last])),
+            qos, codec=rd, on_reject=reject)
+        # an external rider's brake demand [N m] (the latest; NaN until one arrives, or
+        # after a negative or non-finite one: no external rider)
         self.rider = math.nan
-        self.create_subscription(Float64, f"rider_demand/{self.wheel}", self._on_rider, qos)
+        self.create_subscription(Float64, per_wheel(RIDER_DEMAND, self.wheel), self._on_rider,
+                                 qos)
         # the simulator's pacing mode decides what the watchdog does (..watchdog); taken
         # raw: a status that does not deserialize is counted, not raised
         self.create_subscription(SimulatorStatus, "status", self._on_status, status_qos(),
@@ -318,14 +338,14 @@ class SlipControllerNode(Node):
         self._samples += 1
         if self.estimation is None:
             out = self.core.step(ready.wheel_speed, ready.vehicle_speed, ready.slip_setpoint,
-                                 ready.valid, self.rider)
+                                 ready.valid, rider_for(self.rider, ready.rider))
             self._last_mode = out.mode
             self._publish(ready.sample, ready.stamp_ns, out, 0)
             return
         est = self.estimation.step(self.core, ready.wheel_speed, ready.wheel_valid,
                                    ready.other_wheel_speed, ready.other_valid, ready.imu,
                                    ready.vehicle_speed, ready.vehicle_valid,
-                                   ready.slip_setpoint, self.rider)
+                                   ready.slip_setpoint, rider_for(self.rider, ready.rider))
         # what the law used, for the state message and the watchdog's repeats
         ready.vehicle_speed, ready.slip_setpoint = est.vehicle_speed, est.wheel.setpoint
         self._estimate = estimate_fields(self.speed_source, est)
@@ -386,7 +406,7 @@ class SlipControllerNode(Node):
         # Run the law's fail-safe once per control period that went by without data.
         for _ in range(periods):
             out = self.core.step(last.wheel_speed, last.vehicle_speed, last.slip_setpoint,
-                                 False, self.rider)
+                                 False, rider_for(self.rider, last.rider))
         self._publish(last.sample, self.get_clock().now().nanoseconds, out, FAULT_STALE)
         if out.torque == 0.0:
             self._last_input = None  # ramped down: silent until the next sample

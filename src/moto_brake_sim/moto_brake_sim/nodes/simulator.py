@@ -5,7 +5,9 @@ Publishes (relative to the namespace, default ``/moto``): per sample k ``wheel_s
 :mod:`moto_brake_ros.imu`), as raw CDR (:mod:`.wire`), and
 ``vehicle_state`` (VehicleState, ground truth) while somebody subscribes;
 ``slip_setpoint/front|rear`` (SlipSetpoint, unless ``publish_setpoints`` is false) where
-the scenario's set-point changes, naming the samples it holds for; ``/clock`` every
+the scenario's set-point changes, naming the samples it holds for; likewise
+``rider_profile/front|rear`` (RiderDemand) where a scenario with a ``rider:`` profile
+changes its demand (:mod:`.rider`); ``/clock`` every
 ``clock_period``; ``status`` (SimulatorStatus, 10 Hz and at the end; TRANSIENT_LOCAL).
 Subscribes: ``brake_torque/front|rear`` (BrakeTorqueCommand), ``observer_progress``
 (ObserverProgress: how far a recorder or probe has taken the run).
@@ -67,6 +69,7 @@ from moto_brake_ros.wire import WHEELS, FlatCodec
 from moto_brake_sim.nodes.messages import (VEHICLE_SPEED_FIELDS, WHEEL_SPEEDS_FIELDS,
                                            fill_setpoint, fill_truth, stamp, status_message,
                                            vehicle_speed_values, wheel_speeds_values)
+from moto_brake_sim.nodes.rider import RiderPublication
 from moto_brake_sim.pacing import (CommandTimeout, LockstepPacing, ObserverPacing,
                                    RealtimePacing, applied_torques, command_refusal,
                                    unanswered)
@@ -162,6 +165,7 @@ class SimulatorNode(Node):
                                         observer_qos())
         self.setpoint_pubs = [make_publisher(self, intra, SlipSetpoint, f"slip_setpoint/{w}", qos)
                               for w in WHEELS]
+        self.rider = RiderPublication(self, intra, self.scenario, qos)
         self.clock_pub = CountedPublisher(self, ClockMsg, "/clock", qos)
         self.status_pub = self.create_publisher(SimulatorStatus, "status", status_qos())
         # taken raw, decoded to (..., sample, wheel, torque, mode) tuples (nodes.wire)
@@ -223,6 +227,7 @@ class SimulatorNode(Node):
 
         self.sim = Simulation(self.scenario, vehicle=self.vehicle, roads=self.roads)
         self.spans.reset(self.sim)
+        self.rider.reset(self.sim)
         reply = self.run.reset()
         self.commands = [0.0, 0.0]
         self.answers = LockstepPacing((self._expected[0], self._expected[1]), self.answer_timeout,
@@ -276,8 +281,9 @@ class SimulatorNode(Node):
             ((self.clock_pub,) if self.publish_clock else ())
         front, rear = self.command_subs
         per_sample = (self.wheel_pub, self.speed_pub, self.imu_pub, self.truth_pub,
-                      *self.setpoint_pubs) + ((self.clock_pub,) if self.publish_clock else ())
-        return self.graph_needs.missing(GraphCounts(
+                      *self.setpoint_pubs, *self.rider.pubs) + \
+            ((self.clock_pub,) if self.publish_clock else ())
+        return self.rider.missing(self._expected) or self.graph_needs.missing(GraphCounts(
             wheel_speeds=self.wheel_pub.get_subscription_count(),
             vehicle_speed=self.speed_pub.get_subscription_count(),
             imu=self.imu_pub.get_subscription_count(),
@@ -300,6 +306,7 @@ class SimulatorNode(Node):
             for span in self.spans.due(k, (sample.setpoint_f, sample.setpoint_r)):
                 fill_setpoint(setpoints[span.wheel], span, sample_stamp)
                 self.setpoint_pubs[span.wheel].publish(setpoints[span.wheel])
+        self.rider.publish(sample, sample_stamp)
         sec, nanosec = sample_stamp.sec, sample_stamp.nanosec
         self.speed_pub.publish_values(vehicle_speed_values(sec, nanosec, sample))
         self.imu_pub.publish_values(imu.imu_values(sec, nanosec, sample.ax, sample.az,
@@ -380,6 +387,7 @@ class SimulatorNode(Node):
             # a controller that joined (or came back) gets the span in force again
             for i, pub in enumerate(self.setpoint_pubs):
                 self.spans.matched(i, pub.matches)
+        self.rider.matched()
         if self.run.wants_start:
             step = self.run.look(self.waiting_for(), time.monotonic())
             if step.start:
