@@ -96,15 +96,19 @@ def controller_parameters(wheel: str, controller: str, vehicle_file: str | None 
 
 
 def estimator_parameters(scenario: str, roads_file: str | None = None) -> dict:
-    """What a ``slip_controller``'s estimators need from the run: the scenario's
-    ``speed_source`` and the estimators' vehicle model, the nominal vehicle file's (the
-    offline loop's ``model_vehicle``: the estimators do not know a changed vehicle)."""
+    """What a ``slip_controller`` needs from the run's scenario: its ``speed_source`` and
+    the estimators' vehicle model, the nominal vehicle file's (the offline loop's
+    ``model_vehicle``: the estimators do not know a changed vehicle), and ``sync_rider``
+    when it has a ``rider:`` profile (the simulator then publishes it, and the controller
+    pairs it with its samples)."""
+    from moto_brake_sim.nodes.rider import has_rider
     from moto_brake_control.node_estimation import vehicle_parameters
     from moto_brake_sim.params import load_roads, load_vehicle
     from moto_brake_sim.scenario import load_scenario
 
     roads = load_roads(roads_file) if roads_file else None
-    return {"speed_source": load_scenario(scenario, roads).speed_source,
+    scen = load_scenario(scenario, roads)
+    return {"speed_source": scen.speed_source, "sync_rider": has_rider(scen),
             **vehicle_parameters(load_vehicle())}
 
 
