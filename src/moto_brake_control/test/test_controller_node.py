@@ -169,6 +169,33 @@ def test_rider_demand_topic_bounds_the_torque(driver):
     spin_until(driver.executor, lambda: math.isnan(driver.ctrl.rider), 5, "no rider")
 
 
+def test_an_external_rider_beats_the_scenario_demand_while_it_sends_one(driver):
+    """The scenario's demand (a RiderDemand span, the latest without sync_rider) bounds the
+    torque; an external rider_demand takes over while it carries a demand and hands back
+    with a negative one."""
+    from std_msgs.msg import Float64
+
+    from moto_brake_msgs.msg import RiderDemand
+    scenario = driver.node.create_publisher(RiderDemand, "/moto/rider_profile/front",
+                                            control_qos())
+    external = driver.node.create_publisher(Float64, "/moto/rider_demand/front", control_qos())
+    wait_for_subscribers(driver.executor, scenario)
+    wait_for_subscribers(driver.executor, external)
+    scenario.publish(RiderDemand(sample=driver.k, last_sample=10**6, wheel=0, torque=400.0))
+    spin_until(driver.executor, lambda: driver.ctrl.sync.latest_rider == 400.0, 5,
+               "the scenario's demand")
+    for _ in range(300):     # slip below the set-point: the torque ramps up to the demand
+        state = driver.send(slip=0.02)
+        assert state.torque <= 400.0
+    assert state.torque == pytest.approx(400.0)
+    external.publish(Float64(data=150.0))
+    spin_until(driver.executor, lambda: driver.ctrl.rider == 150.0, 5, "the external rider")
+    assert driver.send(slip=0.02).torque == pytest.approx(150.0)
+    external.publish(Float64(data=-1.0))     # the external rider lets go
+    spin_until(driver.executor, lambda: math.isnan(driver.ctrl.rider), 5, "no external rider")
+    assert 150.0 < driver.send(slip=0.02).torque <= 400.0
+
+
 def _spy_publications(ctrl):
     """Every (sample, torque, mode, extra flags) the node publishes from now on."""
     published, publish = [], ctrl._publish

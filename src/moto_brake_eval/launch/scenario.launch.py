@@ -48,7 +48,7 @@ def run_actions(context) -> list:
     """The nodes of one run, from the launch arguments' values."""
     from moto_brake_control.names import WHEELS
     from moto_brake_eval.launch import (RIDER_TOPICS, RUN_TOPICS, controller_parameters,
-                                        realtime_parameters)
+                                        realtime_parameters, rider_parameters)
 
     value = {name: LaunchConfiguration(name).perform(context) for name in ARGUMENTS}
     namespace, mode, record = value["namespace"], value["mode"], value["record"]
@@ -62,6 +62,7 @@ def run_actions(context) -> list:
             name=f"slip_controller_{wheel}", namespace=namespace, output="screen",
             parameters=[params_file(value["controller"]), {
                 **controller_parameters(wheel, value["controller"]),
+                **rider_parameters(value["scenario"]),
                 "use_sim_time": lockstep, **realtime["slip_controller"]}]))
     actions.append(Node(
         package="moto_brake_sim", executable="simulator", name="simulator",

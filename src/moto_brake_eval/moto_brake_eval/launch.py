@@ -33,15 +33,7 @@ RIDER_TOPICS = tuple(per_wheel(name, w) for name in (RIDER_PROFILE, RIDER_DEMAND
 def run_topics(scenario: str | None = None) -> list[str]:
     """The topics a recorder of a run of ``scenario`` must have subscribed before it starts:
     `RUN_TOPICS`, and the scenario's rider demand where it has one."""
-    from moto_brake_sim.nodes.rider import has_rider
-    from moto_brake_sim.scenario import load_scenario
-
-    rider = False
-    if scenario:
-        try:
-            rider = has_rider(load_scenario(scenario))
-        except Exception:   # a scenario that does not load: the simulator's process says why
-            pass
+    rider = bool(scenario) and rider_parameters(scenario)["sync_rider"]
     return [*RUN_TOPICS, *(per_wheel(RIDER_PROFILE, w) for w in WHEELS if rider)]
 
 
@@ -101,15 +93,28 @@ def estimator_parameters(scenario: str, roads_file: str | None = None) -> dict:
     ``model_vehicle``: the estimators do not know a changed vehicle), and ``sync_rider``
     when it has a ``rider:`` profile (the simulator then publishes it, and the controller
     pairs it with its samples)."""
-    from moto_brake_sim.nodes.rider import has_rider
     from moto_brake_control.node_estimation import vehicle_parameters
     from moto_brake_sim.params import load_roads, load_vehicle
     from moto_brake_sim.scenario import load_scenario
 
     roads = load_roads(roads_file) if roads_file else None
     scen = load_scenario(scenario, roads)
-    return {"speed_source": scen.speed_source, "sync_rider": has_rider(scen),
+    return {"speed_source": scen.speed_source, **rider_parameters(scen),
             **vehicle_parameters(load_vehicle())}
+
+
+def rider_parameters(scenario) -> dict:
+    """``sync_rider`` of a ``slip_controller`` in a run of ``scenario`` (a name, a path or
+    a loaded Scenario; one that does not load: false, the simulator's process says why):
+    true when it has a ``rider:`` profile, which the simulator then publishes."""
+    from moto_brake_sim.nodes.rider import has_rider
+    from moto_brake_sim.scenario import Scenario, load_scenario
+
+    try:
+        scen = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    except Exception:
+        return {"sync_rider": False}
+    return {"sync_rider": has_rider(scen)}
 
 
 def start_controllers(group: ProcessGroup, namespace: str, controller: str, lockstep: bool,

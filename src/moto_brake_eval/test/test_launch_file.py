@@ -151,6 +151,7 @@ def test_every_package_executable_and_parameters_file_resolves(installed_launch_
         assert given["wheel_radius"] == radii[wheel]
         assert given["use_sim_time"] == (values["mode"] == "lockstep")
         assert given["realtime_priority"] == int(values["realtime_priority"])
+        assert given["sync_rider"] is False      # these scenarios have no rider: profile
         (path,) = files
         assert "/install/" in path or "/share/" in path, path
         document = yaml.safe_load(Path(path).read_text())
