@@ -204,22 +204,31 @@ class SampleAssembler:
         if sample == 0 and not last_sample:
             self._standing = (self._arrivals, slip, valid)
             return self._complete_newest(0, None)
+        last = self._span_end("setpoint", sample, last_sample)
+        if last is None:
+            return None  # covers only samples already answered
+        if len(self._spans) >= self.MAX_SPANS:
+            del self._spans[0]
+        self._spans.append((sample, last, slip, self._arrivals, valid))
+        return self._complete_newest(sample, last)
+
+    def _span_end(self, topic: str, sample: int, last_sample: int | None) -> int | None:
+        """The last sample of a span ``sample .. last_sample`` on ``topic`` (a set-point's
+        or a rider demand's), None when it covers only samples already answered; a span
+        from sample 0 may start a new run."""
         last = sample if last_sample is None or last_sample < sample else \
             min(last_sample, MAX_SAMPLE)
         if sample == 0 or last <= self.last_answered:
             # a span from sample 0 is the simulator's first of a run, whatever its last one
             # was (a constant set-point: the same span again); the first span of this run
             # to arrive is a late one, and still holds for the samples after the answered
-            opens_run = sample == 0 and "setpoint" in self._latest
-            if not self._restart_if_new_run(sample, "setpoint", opens_run=opens_run) and \
+            opens_run = sample == 0 and topic in self._latest
+            if not self._restart_if_new_run(sample, topic, opens_run=opens_run) and \
                     last <= self.last_answered:
-                return None  # covers only samples already answered
+                return None
         else:
-            self._stepped_back("setpoint", sample)
-        if len(self._spans) >= self.MAX_SPANS:
-            del self._spans[0]
-        self._spans.append((sample, last, slip, self._arrivals, valid))
-        return self._complete_newest(sample, last)
+            self._stepped_back(topic, sample)
+        return last
 
     def rider(self, sample: int, torque: float, last_sample: int | None = None):
         """The scenario's rider demand ``torque`` [N m] (NaN: none) for samples ``sample ..
@@ -230,17 +239,9 @@ class SampleAssembler:
         self.latest_rider = torque
         if not self.sync_rider:
             return None
-        last = sample if last_sample is None or last_sample < sample else \
-            min(last_sample, MAX_SAMPLE)
-        if sample == 0 or last <= self.last_answered:
-            # as a set-point span: from sample 0 the simulator's first of a run, unless it
-            # is this run's first rider message (a late one)
-            opens_run = sample == 0 and "rider" in self._latest
-            if not self._restart_if_new_run(sample, "rider", opens_run=opens_run) and \
-                    last <= self.last_answered:
-                return None
-        else:
-            self._stepped_back("rider", sample)
+        last = self._span_end("rider", sample, last_sample)
+        if last is None:
+            return None
         if len(self._rider_spans) >= self.MAX_SPANS:
             del self._rider_spans[0]
         self._rider_spans.append((sample, last, torque))

@@ -45,7 +45,9 @@ class RiderSpan(NamedTuple):
 class SetpointSpans:
     """The set-point messages of a run of ``sim`` (a `moto_brake_sim.simulation.Simulation`)."""
 
-    kind, span = "setpoint", SetpointSpan   # the scenario profile and the message's tuple
+    # the scenario profile and the message's tuple
+    kind: str = "setpoint"
+    span: type = SetpointSpan
 
     def __init__(self, sim: Any = None) -> None:
         self._matches = [0, 0]
