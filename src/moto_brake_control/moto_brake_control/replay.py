@@ -77,6 +77,8 @@ class RecordedSample:
     other_valid: bool = False
     imu: tuple | None = None
     vehicle_valid: bool = True
+    # the rider's demand the controller applied [N m] (input_check.rider_for; NaN: none)
+    rider: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -112,11 +114,12 @@ def first_divergence(config: ControllerConfig, wheel: str, wheel_radius: float,
             for k in sorted(k for k in pending if k <= s.sample):
                 controller.retune(pending.pop(k))
         if estimators is None:
-            out = controller.step(s.wheel_speed, s.vehicle_speed, s.slip_setpoint, s.valid)
+            out = controller.step(s.wheel_speed, s.vehicle_speed, s.slip_setpoint, s.valid,
+                                  s.rider)
         else:
             out = estimators.step(controller, s.wheel_speed, s.wheel_valid,
                                   s.other_wheel_speed, s.other_valid, s.imu, s.vehicle_speed,
-                                  s.vehicle_valid, s.slip_setpoint).output
+                                  s.vehicle_valid, s.slip_setpoint, s.rider).output
         same = out.torque == s.torque or (math.isnan(out.torque) and math.isnan(s.torque))
         if not same:
             return Divergence(s.sample, s.torque, out.torque), matched

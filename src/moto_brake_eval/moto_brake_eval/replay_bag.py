@@ -9,8 +9,10 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from moto_brake_control.config import ControllerConfig
+from moto_brake_control.input_check import rider_demand, rider_for
 from moto_brake_control.replay import (Divergence, RecordedSample, config_from_document,
                                        estimation_from_document, first_divergence)
+from moto_brake_ros.topics import RIDER_DEMAND, RIDER_PROFILE
 
 
 class ReplayError(ValueError):
@@ -44,10 +46,15 @@ def check_bag(bag: Path | str, wheels=("front", "rear"), overrides: Mapping | No
     imu_topic = f"{namespace}/imu"
     if imu_topic in present:
         topics.add(imu_topic)
+    # the rider's demand, where the run had one (docs/ros-interface.md, "The rider's demand")
+    topics |= present & {f"{namespace}/{kind}/{w}" for kind in (RIDER_PROFILE, RIDER_DEMAND)
+                         for w in wheels}
     wheel_speeds, vehicle_speeds, imu_stamps = {}, {}, {}
     spans: dict[str, list] = {w: [] for w in wheels}           # (first, last, slip) in arrival order
     commands: dict[str, dict] = {w: {} for w in wheels}
     configs: dict[str, list] = {w: [] for w in wheels}         # (first sample after it, document)
+    riders: dict[str, list] = {w: [] for w in wheels}          # scenario's (first, last, torque)
+    external: dict[str, list] = {w: [] for w in wheels}        # (first sample after it, demand)
     last_sample = -1
     for item in read_messages(bag, topics=sorted(topics), partial=True):
         name = item.topic[len(namespace) + 1:]
@@ -73,6 +80,13 @@ def check_bag(bag: Path | str, wheels=("front", "rear"), overrides: Mapping | No
                     spans[wheel].append((msg.sample, max(msg.sample, last), msg.slip))
             elif kind == "brake_torque":
                 commands[wheel][msg.sample] = msg
+            elif kind == RIDER_PROFILE:
+                riders[wheel].append((msg.sample, max(msg.sample, msg.last_sample),
+                                      rider_demand(msg.torque)))
+            elif kind == RIDER_DEMAND:
+                # not paired with samples: from the samples after its arrival on, as near
+                # as the recording's order tells
+                external[wheel].append((last_sample + 1, rider_demand(msg.data)))
             else:
                 configs[wheel].append((last_sample + 1, msg.data))
     # a set-point holds for the samples its message names; a later one takes over
@@ -81,6 +95,7 @@ def check_bag(bag: Path | str, wheels=("front", "rear"), overrides: Mapping | No
         for first, last, slip in spans[wheel]:
             for k in range(first, min(last, last_sample) + 1):
                 setpoints[wheel][k] = slip
+    demands = {w: _demands(riders[w], external[w], last_sample) for w in wheels}
     results = {}
     for wheel in wheels:
         if not configs[wheel]:
@@ -109,10 +124,25 @@ def check_bag(bag: Path | str, wheels=("front", "rear"), overrides: Mapping | No
             samples.append(RecordedSample(
                 k, getattr(ws, wheel), v, setpoints[wheel][k], w_valid and v_valid,
                 commands[wheel][k].torque, w_valid, getattr(ws, other),
-                bool(getattr(ws, f"{other}_valid")), imus.get(k), v_valid))
+                bool(getattr(ws, f"{other}_valid")), imus.get(k), v_valid,
+                demands[wheel].get(k, math.nan)))
         results[wheel] = first_divergence(base, cfg_wheel, radius, samples, retunes=retunes,
                                           estimation=estimation)
     return results, reasons
+
+
+def _demands(scenario: list, external: list, last_sample: int) -> dict[int, float]:
+    """``{k: demand}`` the controller applied: the scenario's spans (a later one takes
+    over), under an external rider's latest demand while it carries one."""
+    by_sample: dict[int, float] = {}
+    for first, last, torque in scenario:
+        for k in range(first, min(last, last_sample) + 1):
+            by_sample[k] = torque
+    for i, (first, demand) in enumerate(external):
+        end = external[i + 1][0] if i + 1 < len(external) else last_sample + 1
+        for k in range(first, end):
+            by_sample[k] = rider_for(demand, by_sample.get(k, math.nan))
+    return by_sample
 
 
 def _imu_by_sample(by_stamp: dict, dt: float) -> dict[int, tuple]:

@@ -10,6 +10,7 @@ from moto_brake_eval.bag.reader import read_messages
 from moto_brake_eval.closed_loop import COLUMNS, run_offline
 from moto_brake_eval.evaluation import record_from_bag
 from moto_brake_eval.launch import launch
+from moto_brake_eval.replay_bag import check_bag
 from moto_brake_sim.scenario import load_scenario, scenario_path
 
 # front: nothing at sample 0, then a squeeze, a grab (slip control takes the torque below
@@ -84,6 +85,11 @@ def test_separate_processes_with_a_rider_equal_offline_and_the_bag_has_the_deman
     assert spans == {"front": [(0, 0, 0.0), (1, 79, 300.0), (80, 199, 2500.0),
                                (200, 300, 250.0)],
                      "rear": [(0, 149, 100.0), (150, 300, 400.0)]}
+    # replay-check feeds the recorded demand back: every command is reproduced
+    checked, reasons = check_bag(bag)
+    assert reasons == ()
+    assert {w: r[0] for w, r in checked.items()} == {"front": None, "rear": None}
+    assert checked["front"][1] == checked["rear"][1] == len(offline)
 
 
 def test_realtime_processes_answer_every_sample_within_its_own_demand(tmp_path):
