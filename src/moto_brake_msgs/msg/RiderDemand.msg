@@ -11,7 +11,7 @@
 uint8 FRONT=0
 uint8 REAR=1
 
-std_msgs/Header header     # stamp: time of the first sample it holds for
+std_msgs/Header header     # stamp: time t_k of the sample it was sent with
 uint64 sample              # first sample index k it holds for
 uint64 last_sample         # last sample index it holds for; < sample: for `sample` only
 uint8 wheel                # FRONT or REAR
