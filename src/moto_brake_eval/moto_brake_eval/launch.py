@@ -17,12 +17,24 @@ from typing import Callable
 from moto_brake_control.names import WHEELS
 from moto_brake_eval.processes import ProcessGroup
 from moto_brake_ros.services import call_idempotent
+from moto_brake_ros.topics import RIDER_DEMAND, RIDER_PROFILE, per_wheel
 
 # Topics of one run, relative to the namespace (plus /clock): what a recorder must hold.
 RUN_TOPICS = ("wheel_speeds", "vehicle_speed", "imu", "vehicle_state", "slip_setpoint/front",
               "slip_setpoint/rear", "brake_torque/front", "brake_torque/rear",
               "controller_state/front", "controller_state/rear", "controller_config/front",
               "controller_config/rear", "status")
+# The rider's demand (docs/ros-interface.md): the scenario's, published when it has a
+# rider: profile, and an external rider's; a recorder takes them as they appear.
+RIDER_TOPICS = tuple(per_wheel(name, w) for name in (RIDER_PROFILE, RIDER_DEMAND)
+                     for w in WHEELS)
+
+
+def run_topics(scenario: str | None = None) -> list[str]:
+    """The topics a recorder of a run of ``scenario`` must have subscribed before it starts:
+    `RUN_TOPICS`, and the scenario's rider demand where it has one."""
+    rider = bool(scenario) and rider_parameters(scenario)["sync_rider"]
+    return [*RUN_TOPICS, *(per_wheel(RIDER_PROFILE, w) for w in WHEELS if rider)]
 
 
 class LaunchError(RuntimeError):
@@ -76,16 +88,33 @@ def controller_parameters(wheel: str, controller: str, vehicle_file: str | None 
 
 
 def estimator_parameters(scenario: str, roads_file: str | None = None) -> dict:
-    """What a ``slip_controller``'s estimators need from the run: the scenario's
-    ``speed_source`` and the estimators' vehicle model, the nominal vehicle file's (the
-    offline loop's ``model_vehicle``: the estimators do not know a changed vehicle)."""
+    """What a ``slip_controller`` needs from the run's scenario: its ``speed_source`` and
+    the estimators' vehicle model, the nominal vehicle file's (the offline loop's
+    ``model_vehicle``: the estimators do not know a changed vehicle), and ``sync_rider``
+    when it has a ``rider:`` profile (the simulator then publishes it, and the controller
+    pairs it with its samples)."""
     from moto_brake_control.node_estimation import vehicle_parameters
     from moto_brake_sim.params import load_roads, load_vehicle
     from moto_brake_sim.scenario import load_scenario
 
     roads = load_roads(roads_file) if roads_file else None
-    return {"speed_source": load_scenario(scenario, roads).speed_source,
+    scen = load_scenario(scenario, roads)
+    return {"speed_source": scen.speed_source, **rider_parameters(scen),
             **vehicle_parameters(load_vehicle())}
+
+
+def rider_parameters(scenario) -> dict:
+    """``sync_rider`` of a ``slip_controller`` in a run of ``scenario`` (a name, a path or
+    a loaded Scenario; one that does not load: false, the simulator's process says why):
+    true when it has a ``rider:`` profile, which the simulator then publishes."""
+    from moto_brake_sim.nodes.rider import has_rider
+    from moto_brake_sim.scenario import Scenario, load_scenario
+
+    try:
+        scen = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    except Exception:
+        return {"sync_rider": False}
+    return {"sync_rider": has_rider(scen)}
 
 
 def start_controllers(group: ProcessGroup, namespace: str, controller: str, lockstep: bool,
@@ -189,7 +218,7 @@ def launch(scenario: str, controller: str, mode: str = "lockstep", record: Path 
 
         if record is not None:
             say("waiting for the recorder to subscribe to the run's topics ...")
-            topics = [f"{namespace}/{t}" for t in RUN_TOPICS] + ["/clock"]
+            topics = [f"{namespace}/{t}" for t in run_topics(scenario)] + ["/clock"]
             spin_until(lambda: all_subscribed(node, topics, "recorder"), discovery_timeout,
                        "the recorder's subscriptions")
         client = node.create_client(Trigger, f"{namespace}/simulator/start")
