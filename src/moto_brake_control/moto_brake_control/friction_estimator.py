@@ -157,7 +157,7 @@ def _goal_bracket(t1, t2, t3, peak, e_p, goal):
     """``(below, above)``: (24) is surely below ``goal`` on [0, below] and surely reaches it
     on [above, peak], as evaluated in floats; ``(-inf, inf)`` when that cannot be shown.
 
-    The root of ``mu(lambda) = goal`` by Newton's method, started from the quadratic of
+    The root of ``mu(lambda) = goal`` by Halley's method, started from the quadratic of
     (24) at the peak; then, with ``tol`` far above the rounding error of (24): for
     ``t1, t2 > 0`` the curve is concave, so it stays at or above ``min(mu(above),
     mu(peak)) >= goal + tol`` on [above, peak], and with a positive slope at ``below``
@@ -171,17 +171,23 @@ def _goal_bracket(t1, t2, t3, peak, e_p, goal):
     slope = t1 * t2 * e_p - t3
     curv = t1 * t2 * t2 * e_p
     room = (t1 * (1.0 - e_p) - t3 * peak) - goal
-    if not (room >= tol and slope >= 0.0):
+    # at an interior peak (the curve's maximum) the slope is 0 up to rounding: the
+    # start then takes it as 0 (what the checks below accept is all that counts)
+    if not (room >= tol and slope >= -tol_slope):
         return -math.inf, math.inf
+    slope = max(slope, 0.0)
     x = max(peak - 2.0 * room / (slope + math.sqrt(slope * slope + 2.0 * curv * room)), 0.0)
     for _ in range(8):
         e = math.exp(-t2 * x)
         d = t1 * t2 * e - t3
         if not d > 0.0:
             return -math.inf, math.inf
-        step = (t1 * (1.0 - e) - t3 * x - goal) / d
+        f = t1 * (1.0 - e) - t3 * x - goal
+        # Halley's step (mu'' = -t1 t2^2 e comes with the exp): cubic convergence, after
+        # a step s the root is ~s^3 away, far inside the bracket at s = 1e-6
+        step = 2.0 * f * d / (2.0 * d * d + f * t1 * t2 * t2 * e)
         x = max(x - step, 0.0)
-        if abs(step) < 0.01 * BRACKET:
+        if abs(step) < 100.0 * BRACKET:
             break
     below, above = x - BRACKET, x + BRACKET
     e_b = math.exp(-t2 * below)

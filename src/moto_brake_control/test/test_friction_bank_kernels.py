@@ -50,3 +50,21 @@ def test_target_slip_equals_the_plain_bisection(seed):
                 _bisection(t1, t2, t3, peak, margin), (t1, t2, t3, margin)
             checked += 1
     assert checked > 1000
+
+
+@pytest.mark.parametrize("t2", [4.0, 25.0, 120.0, 400.0])
+def test_target_slip_bracket_holds_the_root_at_an_interior_peak(t2):
+    """The shortcut is taken where the bank's curves have their peak inside the slip range
+    (there the slope at the peak is 0 up to rounding, either sign) and the root it brackets
+    is the plain bisection's answer."""
+    from moto_brake_control.friction_estimator import _goal_bracket
+    rng = np.random.default_rng(int(t2))
+    for _ in range(200):
+        t1, t3 = 1.0 + rng.uniform(-1e-6, 1e-6), 0.2 + rng.uniform(-1e-6, 1e-6)
+        peak = curve_peak(t1, t2, t3, 2.0)
+        e_p = math.exp(-t2 * peak)
+        goal = 0.99 * (t1 * (1.0 - e_p) - t3 * peak)
+        below, above = _goal_bracket(t1, t2, t3, peak, e_p, goal)
+        assert math.isfinite(below) and math.isfinite(above), (t1, t3)
+        hit = _bisection(t1, t2, t3, peak, 0.01)
+        assert below - 1e-6 <= hit <= above + 1e-6
