@@ -133,9 +133,15 @@ def target_slip(t1, t2, t3, peak, margin):
     The steps whose midpoint lies outside :func:`_goal_bracket` take the branch the
     evaluation of (24) would take there (the curve is monotone on each side), the others
     evaluate it: the floats of a plain bisection with a third of its ``exp`` calls."""
-    e_p = math.exp(-t2 * peak)
-    goal = (1.0 - margin) * (t1 * (1.0 - e_p) - t3 * peak)     # (24) at the peak
-    below, above = _goal_bracket(t1, t2, t3, peak, e_p, goal)
+    return target_slip_at(t1, t2, t3, peak, burckhardt(peak, t1, t2, t3), margin)
+
+
+@njit
+def target_slip_at(t1, t2, t3, peak, mu_p, margin):
+    """:func:`target_slip` given ``mu_p = burckhardt(peak, t1, t2, t3)`` (which the
+    caller has computed: one ``exp`` fewer)."""
+    goal = (1.0 - margin) * mu_p
+    below, above = _goal_bracket(t1, t2, t3, peak, mu_p, goal)
     lo, hi = 0.0, peak
     for _ in range(20):
         mid = 0.5 * (lo + hi)
@@ -153,7 +159,7 @@ def target_slip(t1, t2, t3, peak, margin):
 
 
 @njit
-def _goal_bracket(t1, t2, t3, peak, e_p, goal):
+def _goal_bracket(t1, t2, t3, peak, mu_p, goal):
     """``(below, above)``: (24) is surely below ``goal`` on [0, below] and surely reaches it
     on [above, peak], as evaluated in floats; ``(-inf, inf)`` when that cannot be shown.
 
@@ -167,10 +173,12 @@ def _goal_bracket(t1, t2, t3, peak, e_p, goal):
     size = abs(t1) + abs(t3)
     tol = BRACKET_TOL * size
     tol_slope = BRACKET_TOL * (t1 * t2 + abs(t3))
-    # mu(peak - h) ~ mu_p - slope h - curv h^2 / 2 = goal
+    # mu(peak - h) ~ mu_p - slope h - curv h^2 / 2 = goal; exp(-t2 peak) from mu_p (to
+    # rounding: the start is a guess)
+    e_p = max(1.0 - (mu_p + t3 * peak) / t1, 0.0)
     slope = t1 * t2 * e_p - t3
     curv = t1 * t2 * t2 * e_p
-    room = (t1 * (1.0 - e_p) - t3 * peak) - goal
+    room = mu_p - goal
     # at an interior peak (the curve's maximum) the slope is 0 up to rounding: the
     # start then takes it as 0 (what the checks below accept is all that counts)
     if not (room >= tol and slope >= -tol_slope):
@@ -352,7 +360,7 @@ def friction_step(fp, fs, bank, fo, w, v_hat, a_hat, valid, T_cmd_prev, armed, v
     t1, t3, t2b = bank[B_TH1, best], bank[B_TH3, best], bank[B_T2, best]
     peak = curve_peak(t1, t2b, t3, fp[FP_SLIP_CAP])
     mu_p = burckhardt(peak, t1, t2b, t3)
-    target = target_slip(t1, t2b, t3, peak, fp[FP_MARGIN]) if mu_p > 0.0 else 0.0
+    target = target_slip_at(t1, t2b, t3, peak, mu_p, fp[FP_MARGIN]) if mu_p > 0.0 else 0.0
     xbs = t1 * t2b * math.exp(-t2b * lam) - t3
     res = fs[FS_RES] + fp[FP_K_RES] * (e_best - fs[FS_RES])
     fs[FS_RES] = res

@@ -62,9 +62,8 @@ def test_target_slip_bracket_holds_the_root_at_an_interior_peak(t2):
     for _ in range(200):
         t1, t3 = 1.0 + rng.uniform(-1e-6, 1e-6), 0.2 + rng.uniform(-1e-6, 1e-6)
         peak = curve_peak(t1, t2, t3, 2.0)
-        e_p = math.exp(-t2 * peak)
-        goal = 0.99 * (t1 * (1.0 - e_p) - t3 * peak)
-        below, above = _goal_bracket(t1, t2, t3, peak, e_p, goal)
+        mu_p = burckhardt(peak, t1, t2, t3)
+        below, above = _goal_bracket(t1, t2, t3, peak, mu_p, 0.99 * mu_p)
         assert math.isfinite(below) and math.isfinite(above), (t1, t3)
         hit = _bisection(t1, t2, t3, peak, 0.01)
         assert below - 1e-6 <= hit <= above + 1e-6
