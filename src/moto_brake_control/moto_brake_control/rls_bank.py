@@ -10,23 +10,46 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic, overload
 
 from moto_brake_jit import njit
 
 # exp(x) = 2^k e^r with x = k ln 2 + r, |r| <= ln 2 / 2 (Cody & Waite's argument reduction;
 # ln 2 split as in fdlibm's e_exp.c, so that k * LN2_HI is exact), e^r by its Taylor
-# polynomial of degree 13 (remainder < 4e-18 relative), 2^k from a table
+# polynomial of degree 13 (remainder < 4e-18 relative), 2^k built from its bits (`pow2`)
 LN2_HI = 6.93147180369123816490e-01
 LN2_LO = 1.90821492927058770002e-10
 INV_LN2 = 1.44269504088896338700e+00
 EXP_LO, EXP_HI = -708.0, 709.0          # 2^k stays a normal float
-POW2 = 2.0 ** np.arange(-1022.0, 1024.0)
 # the bank: one column per model, these rows (theta2, lagged regressor, the parameters,
 # the covariance, the forgetting-weighted cost)
 B_T2, B_PHI1, B_TH1, B_TH3, B_P11, B_P12, B_P22, B_COST = range(8)
 B_ROWS = 8
 TAYLOR = tuple(1.0 / math.factorial(n) for n in range(13, -1, -1))   # 1/13!, ..., 1/0!
+
+
+def pow2(k):
+    """``2.0 ** k`` for an integer ``k`` in [-1022, 1023] (a normal float), exactly."""
+    return math.ldexp(1.0, int(k))
+
+
+@intrinsic
+def _float_from_bits(typingctx, bits):
+    """The float64 whose IEEE 754 bit pattern is the int64 ``bits``."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.DoubleType())
+    return types.float64(types.int64), codegen
+
+
+@overload(pow2)
+def _pow2_compiled(k):
+    # compiled: the biased exponent k + 1023 in the exponent field, a zero mantissa (no
+    # table lookup: a gather per four models, which kept the loop from vectorising well)
+    def impl(k):
+        return _float_from_bits((int(k) + 1023) << 52)
+    return impl
 
 
 @njit(error_model="numpy")
@@ -40,7 +63,7 @@ def exp_poly(x):
     p = 0.0
     for f in TAYLOR:              # Horner
         p = p * r + f
-    e = p * POW2[k + 1022]
+    e = p * pow2(k)
     return math.inf if x > EXP_HI else e
 
 

@@ -67,3 +67,16 @@ def test_target_slip_bracket_holds_the_root_at_an_interior_peak(t2):
         assert math.isfinite(below) and math.isfinite(above), (t1, t3)
         hit = _bisection(t1, t2, t3, peak, 0.01)
         assert below - 1e-6 <= hit <= above + 1e-6
+
+
+def test_pow2_is_the_power_of_two():
+    from moto_brake_control.rls_bank import pow2
+
+    from moto_brake_jit import njit
+
+    @njit(cache=False)
+    def compiled(k):
+        return pow2(k)
+
+    for k in (-1022, -1021, -600, -1, 0, 1, 52, 600, 1023):
+        assert pow2(k) == compiled(k) == 2.0 ** k
