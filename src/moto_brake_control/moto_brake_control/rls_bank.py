@@ -28,6 +28,7 @@ EXP_LO, EXP_HI = -708.0, 709.0          # 2^k stays a normal float
 B_T2, B_PHI1, B_TH1, B_TH3, B_P11, B_P12, B_P22, B_COST = range(8)
 B_ROWS = 8
 TAYLOR = tuple(1.0 / math.factorial(n) for n in range(13, -1, -1))   # 1/13!, ..., 1/0!
+TAYLOR_TAIL = TAYLOR[1:]
 
 
 def pow2(k):
@@ -60,8 +61,9 @@ def exp_poly(x):
     xc = min(max(x, EXP_LO), EXP_HI)
     k = math.floor(xc * INV_LN2 + 0.5)
     r = (xc - k * LN2_HI) - k * LN2_LO
-    p = 0.0
-    for f in TAYLOR:              # Horner
+    # Horner from the leading coefficient (0 r + 1/13! is 1/13! for the finite r here)
+    p = TAYLOR[0]
+    for f in TAYLOR_TAIL:
         p = p * r + f
     e = p * pow2(k)
     return math.inf if x > EXP_HI else e
