@@ -133,9 +133,15 @@ def target_slip(t1, t2, t3, peak, margin):
     The steps whose midpoint lies outside :func:`_goal_bracket` take the branch the
     evaluation of (24) would take there (the curve is monotone on each side), the others
     evaluate it: the floats of a plain bisection with a third of its ``exp`` calls."""
-    e_p = math.exp(-t2 * peak)
-    goal = (1.0 - margin) * (t1 * (1.0 - e_p) - t3 * peak)     # (24) at the peak
-    below, above = _goal_bracket(t1, t2, t3, peak, e_p, goal)
+    return target_slip_at(t1, t2, t3, peak, burckhardt(peak, t1, t2, t3), margin)
+
+
+@njit
+def target_slip_at(t1, t2, t3, peak, mu_p, margin):
+    """:func:`target_slip` given ``mu_p = burckhardt(peak, t1, t2, t3)`` (which the
+    caller has computed: one ``exp`` fewer)."""
+    goal = (1.0 - margin) * mu_p
+    below, above = _goal_bracket(t1, t2, t3, peak, mu_p, goal)
     lo, hi = 0.0, peak
     for _ in range(20):
         mid = 0.5 * (lo + hi)
@@ -153,11 +159,11 @@ def target_slip(t1, t2, t3, peak, margin):
 
 
 @njit
-def _goal_bracket(t1, t2, t3, peak, e_p, goal):
+def _goal_bracket(t1, t2, t3, peak, mu_p, goal):
     """``(below, above)``: (24) is surely below ``goal`` on [0, below] and surely reaches it
     on [above, peak], as evaluated in floats; ``(-inf, inf)`` when that cannot be shown.
 
-    The root of ``mu(lambda) = goal`` by Newton's method, started from the quadratic of
+    The root of ``mu(lambda) = goal`` by Halley's method, started from the quadratic of
     (24) at the peak; then, with ``tol`` far above the rounding error of (24): for
     ``t1, t2 > 0`` the curve is concave, so it stays at or above ``min(mu(above),
     mu(peak)) >= goal + tol`` on [above, peak], and with a positive slope at ``below``
@@ -167,21 +173,29 @@ def _goal_bracket(t1, t2, t3, peak, e_p, goal):
     size = abs(t1) + abs(t3)
     tol = BRACKET_TOL * size
     tol_slope = BRACKET_TOL * (t1 * t2 + abs(t3))
-    # mu(peak - h) ~ mu_p - slope h - curv h^2 / 2 = goal
+    # mu(peak - h) ~ mu_p - slope h - curv h^2 / 2 = goal; exp(-t2 peak) from mu_p (to
+    # rounding: the start is a guess)
+    e_p = max(1.0 - (mu_p + t3 * peak) / t1, 0.0)
     slope = t1 * t2 * e_p - t3
     curv = t1 * t2 * t2 * e_p
-    room = (t1 * (1.0 - e_p) - t3 * peak) - goal
-    if not (room >= tol and slope >= 0.0):
+    room = mu_p - goal
+    # at an interior peak (the curve's maximum) the slope is 0 up to rounding: the
+    # start then takes it as 0 (what the checks below accept is all that counts)
+    if not (room >= tol and slope >= -tol_slope):
         return -math.inf, math.inf
+    slope = max(slope, 0.0)
     x = max(peak - 2.0 * room / (slope + math.sqrt(slope * slope + 2.0 * curv * room)), 0.0)
     for _ in range(8):
         e = math.exp(-t2 * x)
         d = t1 * t2 * e - t3
         if not d > 0.0:
             return -math.inf, math.inf
-        step = (t1 * (1.0 - e) - t3 * x - goal) / d
+        f = t1 * (1.0 - e) - t3 * x - goal
+        # Halley's step (mu'' = -t1 t2^2 e comes with the exp): cubic convergence, after
+        # a step s the root is ~s^3 away, far inside the bracket at s = 1e-6
+        step = 2.0 * f * d / (2.0 * d * d + f * t1 * t2 * t2 * e)
         x = max(x - step, 0.0)
-        if abs(step) < 0.01 * BRACKET:
+        if abs(step) < 100.0 * BRACKET:
             break
     below, above = x - BRACKET, x + BRACKET
     e_b = math.exp(-t2 * below)
@@ -346,7 +360,7 @@ def friction_step(fp, fs, bank, fo, w, v_hat, a_hat, valid, T_cmd_prev, armed, v
     t1, t3, t2b = bank[B_TH1, best], bank[B_TH3, best], bank[B_T2, best]
     peak = curve_peak(t1, t2b, t3, fp[FP_SLIP_CAP])
     mu_p = burckhardt(peak, t1, t2b, t3)
-    target = target_slip(t1, t2b, t3, peak, fp[FP_MARGIN]) if mu_p > 0.0 else 0.0
+    target = target_slip_at(t1, t2b, t3, peak, mu_p, fp[FP_MARGIN]) if mu_p > 0.0 else 0.0
     xbs = t1 * t2b * math.exp(-t2b * lam) - t3
     res = fs[FS_RES] + fp[FP_K_RES] * (e_best - fs[FS_RES])
     fs[FS_RES] = res
