@@ -23,7 +23,9 @@ The estimators (`moto_brake_eval.estimation_metrics.ground_truth_figures` per ca
 cut-out over the ok runs (null: no run estimated the speed); per wheel (``front`` /
 ``rear``) ``jump_changes_*`` the runs whose road changed under that wheel,
 ``jumps_missed_*`` those of them in which the wheel's estimator never declared a jump
-and ``jump_delay_*_max_s`` the largest detection delay over the others (null: none).
+and ``jump_delay_*_max_s`` the largest detection delay over the others (null: none);
+``jump_false_alarms_*`` the jumps declared with no road change under that wheel, summed
+over the ok runs that have the figure (null: none has it, results stored before it existed).
 ``figures_missing_runs``: ok runs stored without those figures (results written before
 the columns existed); the report says so instead of showing their figures as absent.
 """
@@ -38,6 +40,9 @@ import numpy as np
 SUMMARY_KEYS = ("runs", "failed", "distance_ratio_median", "distance_ratio_p95",
                 "distance_ratio_max", "lock_runs", "lift_runs", "pitch_over_runs",
                 "rmse_median")
+# the per-wheel false-alarm counts (`estimation_metrics.jump_false_alarms`): their column
+# in the table is shown when a summary has them (older summaries and results do not)
+FALSE_ALARM_KEYS = ("jump_false_alarms_front", "jump_false_alarms_rear")
 NON_FACTORS = ("case_id", "block", "status", "message", "wall_time_s", "sensor_seed")
 
 
@@ -73,7 +78,8 @@ def estimation_summary(ok: list[dict]) -> dict:
     """The estimators' figures of one controller's ok rows (module docstring); a row
     without the column or with null there was stored before the column existed."""
     from moto_brake_eval.estimation_metrics import GROUND_TRUTH_TYPES
-    have = [r for r in ok if all(r.get(k) is not None for k in GROUND_TRUTH_TYPES)]
+    have = [r for r in ok if all(r.get(k) is not None for k in GROUND_TRUTH_TYPES
+                                 if k not in FALSE_ALARM_KEYS)]
     out = {"speed_error_rms_max": _finite_max(r["speed_error_rms"] for r in have),
            "figures_missing_runs": len(ok) - len(have)}
     for wheel in ("front", "rear"):
@@ -83,6 +89,10 @@ def estimation_summary(ok: list[dict]) -> dict:
         out[f"jump_changes_{wheel}"] = len(changed)
         out[f"jumps_missed_{wheel}"] = sum(1 for d in changed if math.isinf(d))
         out[f"jump_delay_{wheel}_max_s"] = _finite_max(changed)
+        # on its own: rows stored before this figure existed keep their other figures
+        alarms = [r.get(f"jump_false_alarms_{wheel}") for r in have]
+        counted = [n for n in alarms if n is not None]
+        out[f"jump_false_alarms_{wheel}"] = sum(counted) if counted else None
     return out
 
 
@@ -155,17 +165,29 @@ def _jump_cells(c: dict) -> tuple[str, str]:
     return delay, missed
 
 
+def _false_alarm_cell(c: dict) -> str:
+    """``F 0, R 1``: the jumps declared with no road change under the wheel; ``-``
+    without the figure."""
+    if any(c.get(k) is None for k in FALSE_ALARM_KEYS):
+        return "-"
+    return ", ".join(f"{w[0].upper()} {c[f'jump_false_alarms_{w}']}" for w in ("front", "rear"))
+
+
 def summary_table(summary: dict) -> list[str]:
-    """The per-controller table (Markdown), one line per row."""
+    """The per-controller table (Markdown), one line per row; the ``false alarms``
+    column when some controller of the summary has that figure."""
+    alarms = any(c.get(k) is not None for c in summary["controllers"].values()
+                 for k in FALSE_ALARM_KEYS)
     head = ("controller", "runs", "failed", "ratio median", "ratio p95", "ratio max",
             "lock runs", "lift runs", "pitch-over runs", "J_s median", "v_hat RMS max [%]",
-            "jump delay max [ms]", "jumps missed")
+            "jump delay max [ms]", "jumps missed") + (("false alarms",) if alarms else ())
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
     for ctl, c in summary["controllers"].items():
         cells = (ctl, c["runs"], c["failed"], _num(c["distance_ratio_median"]),
                  _num(c["distance_ratio_p95"]), _num(c["distance_ratio_max"]), c["lock_runs"],
                  c["lift_runs"], c["pitch_over_runs"], _num(c["rmse_median"], ".4f"),
-                 _scaled(c.get("speed_error_rms_max"), 100.0, ".2f"), *_jump_cells(c))
+                 _scaled(c.get("speed_error_rms_max"), 100.0, ".2f"), *_jump_cells(c),
+                 *((_false_alarm_cell(c),) if alarms else ()))
         lines.append("| " + " | ".join(str(x) for x in cells) + " |")
     return lines
 

@@ -21,6 +21,7 @@ from moto_brake_eval.closed_loop import run_offline
 from moto_brake_eval.estimation_metrics import (
     GROUND_TRUTH_TYPES,
     jump_delays,
+    jump_false_alarms,
     recorded_jump_delays,
     speed_error_rms,
 )
@@ -57,7 +58,8 @@ def _direct(case):
     """The case run again offline, its figures computed directly (same seed, same floats)."""
     scenario, cfg, vehicle = build(case.spec, case.values, case.block_spec, case.sensor_seed)
     rec = run_offline(scenario, cfg, vehicle=vehicle)
-    return rec, vehicle, jump_delays(rec, rec.road_profile, vehicle), speed_error_rms(rec)
+    return (rec, vehicle, jump_delays(rec, rec.road_profile, vehicle), speed_error_rms(rec),
+            jump_false_alarms(rec, rec.road_profile, vehicle))
 
 
 def test_case_rows_hold_the_figures_of_the_run_against_ground_truth(campaign):
@@ -65,11 +67,12 @@ def test_case_rows_hold_the_figures_of_the_run_against_ground_truth(campaign):
     rows = read_results(out).to_pylist()
     detected: list = []
     for case, row in zip(generate(spec), rows):
-        rec, vehicle, delays, rms = _direct(case)
+        rec, vehicle, delays, rms, alarms = _direct(case)
         # every controller runs on the estimated speed in these campaigns
         assert rms is not None and 0.0 < rms < 0.02
         assert row["speed_error_rms"] == rms
         for wheel in ("front", "rear"):
+            assert row[f"jump_false_alarms_{wheel}"] == alarms[wheel]
             got = row[f"jump_delay_{wheel}_s"]
             offset = vehicle.l_f if wheel == "front" else -vehicle.l_r
             if not any(rec.road_profile.index_at(x + offset) for x in rec.x):
@@ -103,30 +106,48 @@ def test_summary_has_the_estimators_figures_per_controller(campaign):
             want = max(found) if found else None
             assert (math.isnan(c[f"jump_delay_{wheel}_max_s"]) if want is None
                     else c[f"jump_delay_{wheel}_max_s"] == want)
+            assert c[f"jump_false_alarms_{wheel}"] == sum(direct[i][4][wheel] for i in ids)
     head, _, *lines = summary_table(summary)
     assert "v_hat RMS max [%]" in head and "jump delay max [ms]" in head
-    assert "jumps missed" in head
+    assert "jumps missed" in head and head.endswith("| false alarms |")
     abs_cells = [x.strip() for x in lines[0].split("|")[1:-1]]
     assert abs_cells[0] == "abs"
     c = summary["controllers"]["abs"]
-    assert abs_cells[-3] == f"{100 * c['speed_error_rms_max']:.2f}"
+    assert abs_cells[-4] == f"{100 * c['speed_error_rms_max']:.2f}"
     if c["jumps_missed_front"] == 0:
-        assert abs_cells[-2].startswith(f"F {1e3 * c['jump_delay_front_max_s']:.0f}, R ")
-    assert abs_cells[-1] == f"F {c['jumps_missed_front']}/1, R {c['jumps_missed_rear']}/1"
+        assert abs_cells[-3].startswith(f"F {1e3 * c['jump_delay_front_max_s']:.0f}, R ")
+    assert abs_cells[-2] == f"F {c['jumps_missed_front']}/1, R {c['jumps_missed_rear']}/1"
+    assert abs_cells[-1] == (f"F {c['jump_false_alarms_front']}, "
+                             f"R {c['jump_false_alarms_rear']}")
 
 
 def test_missed_jumps_are_counted_and_no_change_is_not_a_jump():
     rows = [{"speed_error_rms": 0.004, "jump_delay_front_s": math.nan,
-             "jump_delay_rear_s": math.nan},
+             "jump_delay_rear_s": math.nan, "jump_false_alarms_front": 0,
+             "jump_false_alarms_rear": 1},
             {"speed_error_rms": 0.006, "jump_delay_front_s": 0.03,
-             "jump_delay_rear_s": math.inf},
+             "jump_delay_rear_s": math.inf, "jump_false_alarms_front": 0,
+             "jump_false_alarms_rear": 1},
             {"speed_error_rms": 0.005, "jump_delay_front_s": 0.05,
-             "jump_delay_rear_s": 0.02}]
+             "jump_delay_rear_s": 0.02, "jump_false_alarms_front": 0,
+             "jump_false_alarms_rear": 0}]
     s = estimation_summary(rows)
     assert s == {"speed_error_rms_max": 0.006, "figures_missing_runs": 0,
                  "jump_changes_front": 2, "jumps_missed_front": 0,
-                 "jump_delay_front_max_s": 0.05, "jump_changes_rear": 2,
-                 "jumps_missed_rear": 1, "jump_delay_rear_max_s": 0.02}
+                 "jump_delay_front_max_s": 0.05, "jump_false_alarms_front": 0,
+                 "jump_changes_rear": 2, "jumps_missed_rear": 1,
+                 "jump_delay_rear_max_s": 0.02, "jump_false_alarms_rear": 2}
+    # rows stored before the false-alarm figure: the other figures as they are, that
+    # one unknown (and its table column left out)
+    old = [{k: v for k, v in r.items() if not k.startswith("jump_false")} for r in rows]
+    s_old = estimation_summary(old)
+    assert s_old["jump_false_alarms_front"] is None and s_old["figures_missing_runs"] == 0
+    assert s_old["jumps_missed_rear"] == 1
+    head = summary_table({"controllers": {"abs": {**s_old, **dict.fromkeys(
+        ("runs", "failed", "distance_ratio_median", "distance_ratio_p95",
+         "distance_ratio_max", "lock_runs", "lift_runs", "pitch_over_runs",
+         "rmse_median"), 0)}}})[0]
+    assert head.endswith("| jumps missed |")
 
 
 def test_results_stored_before_the_columns_are_reported_as_missing(campaign, tmp_path):

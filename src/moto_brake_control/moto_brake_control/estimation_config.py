@@ -38,7 +38,8 @@ class EstimationConfig:
     tilt_compensation: bool = param(True, "remove g sin(pitch) from the accelerometer with "
                                     "the integrated pitch rate")
     noise_time: float = param(0.05, "averaging time of each wheel speed's online noise "
-                              "estimate", "s", lo=1e-3, hi=10.0)
+                              "estimate (speed_step; the jump test's bound in friction_step)",
+                              "s", lo=1e-3, hi=10.0)
     innovation_gate: float = param(3.0, "a wheel speed corrects the estimate only beyond this "
                                    "many of its noise standard deviations (speed_step)",
                                    lo=0.0, hi=100.0)
@@ -57,8 +58,13 @@ class EstimationConfig:
                                   lo=0.0, hi=10.0)
     jump_min: float = param(0.04, "smallest |residual| that declares a mu jump", lo=0.0,
                             hi=10.0)
-    jump_hold: float = param(0.005, "time the residual must stay beyond the threshold", "s",
-                             lo=0.0, hi=1.0)
+    jump_hold: float = param(0.005, "jump test (CUSUM): time a residual at its bound takes to "
+                             "declare a jump", "s", lo=0.0, hi=1.0)
+    jump_drift: float = param(0.5, "jump test (CUSUM): residual / bound below this drains the "
+                              "sum (the test's drift)", lo=0.0, hi=0.99)
+    jump_noise: float = param(4.0, "jump test: the bound is at least this many noise standard "
+                              "deviations of the residual (from the wheel speed's noise)",
+                              lo=0.0, hi=100.0)
     # -- set-point policy (setpoint_policy.py)
     setpoint_policy: str = param("scenario", "who chooses the slip set-point",
                                  choices=SETPOINT_POLICIES)

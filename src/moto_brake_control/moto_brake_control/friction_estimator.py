@@ -28,15 +28,28 @@ commanded at k-1 - never from the simulator's truth:
    curve that does not fall) and the *target* slip: the smallest slip where the fitted
    mu reaches ``(1 - margin) mu_p`` - on the stable side, costing at most ``margin`` of
    the available friction by construction;
-7. mu jump: the a-priori residual of the chosen model, low-passed, beyond
-   ``max(jump_min, jump_threshold mu_p)`` for ``jump_hold`` -> jump; the bank restarts
-   (covariances back to the prior) so it re-learns the new road. The test runs only when
-   the caller arms it (the set-point policy does once its search has ended: during a
-   search the fit is not yet meant to predict) and pauses while the pitch acceleration
-   exceeds 8 rad/s^2 (a rear wheel touching down: the load estimate is then wrong by
-   more than a jump's worth); on a wheel carrying less than 30 % of its static load
-   (small load errors are large mu errors there) only a rise counts, against the bound
-   scaled by ``0.3 Fz0 / Fz`` (`jump_beyond`).
+7. mu jump: the a-priori residual of the chosen model, low-passed, in units of its bound
+   ``B = max(jump_min, jump_threshold mu_p, jump_noise s_res)`` (``s_res`` the residual's
+   own noise std, from the wheel speed's noise estimated online: `jump_bound`), enters a
+   CUSUM test (Page's cumulative sum; Basseville & Nikiforov, *Detection of Abrupt
+   Changes*, 1993, ch. 2): ``g = max(0, g + |res|/B - jump_drift)``, a jump when ``g``
+   reaches ``(1 - jump_drift) jump_hold / dt`` - a residual at the bound for
+   ``jump_hold``, twice the bound in a third of it, or 0.8 of the bound in ~2 jump_hold.
+   The sum is what low speed needs: there the wheel's slip dynamics (rate ~ r^2 Fz/(J v))
+   outrun the tyre's relaxation (sigma / v), so after a jump the wheel settles at the
+   new road's slip before the force has moved far and the residual's peak is lower and
+   longer (a low-to-high jump at a held torque leaves mu where it was: only the
+   transient shows it); a fixed level held for a few samples missed those jumps. On a
+   jump the bank restarts (covariances back to the prior) so it re-learns the new road.
+   The test runs only when the caller arms it (the set-point policy does once its
+   search has ended: during a search the fit is not yet meant to predict), counts only
+   once the residual has been within ``jump_drift`` of its bound since it was armed
+   (the search's own residual decays through the first samples), and pauses while the
+   pitch acceleration exceeds 8 rad/s^2 (a rear wheel touching down: the load estimate
+   is then wrong by more than a jump's worth); on a wheel carrying less than 30 % of its
+   static load (small load errors are large mu errors there) only a rise counts,
+   against the bound scaled by ``0.3 Fz0 / Fz``, and a fall it sets aside (a re-load
+   transient) must decay within the drift before the test counts again (`jump_excess`).
 
 The extended braking stiffness (XBS) of Aguado-Rojas, Pasillas-Lepine and Loria
 ("A hybrid controller for ABS based on extended-braking-stiffness estimation", IFAC
@@ -72,14 +85,24 @@ PITCH_ACC_GATE = 8.0
 # below this fraction of its static load a wheel is light: a few per cent of error in Fz
 # are tens of per cent in mu, so the jump test widens its bound and watches for rises only
 LOAD_GATE = 0.3
+# at a smaller fitted slip the jump test holds its sum: a wheel barely braked (spinning
+# back up after a torque cut, or running ahead of a low speed estimate, slip <= 0) carries
+# next to nothing, (24) is not a braking curve at lambda <= 0, and the residual there is
+# the fit's extrapolation (it declared false jumps on snow at the 10 m/s band edge, where
+# the rear's torque drops); the search's start (0.02) is the same order
+JUMP_SLIP_MIN = 0.02
 
 # fp: parameters of `friction_step`
 (FP_R, FP_J, FP_DT, FP_FZ0, FP_KZ, FP_KP, FP_FZ_MIN, FP_MG, FP_E1, FP_KAVG, FP_INV_SIGMA,
- FP_RHO, FP_K_RES, FP_HOLD_N, FP_SLIP_CAP, FP_MARGIN, FP_JUMP_MIN, FP_JUMP_THR) = range(18)
-FP_SIZE = 18
-# fs: scalar state (the bank's per-model state is `bank`, rows `B_*`)
-FS_T, FS_W_PREV, FS_V_PREV, FS_PHI2, FS_N, FS_RES, FS_OVER, FS_BEST = range(8)
-FS_SIZE = 8
+ FP_RHO, FP_K_RES, FP_SUM_H, FP_SLIP_CAP, FP_MARGIN, FP_JUMP_MIN, FP_JUMP_THR, FP_DRIFT,
+ FP_NOISE_GATE, FP_K_NOISE, FP_NOISE_GAIN) = range(22)
+FP_SIZE = 22
+# fs: scalar state (the bank's per-model state is `bank`, rows `B_*`); FS_SUM the CUSUM,
+# FS_SETTLED 1 once the residual has been within the drift since the test armed, FS_D2
+# the mean square of the wheel speed's second difference (its noise), FS_W_PREV2 w_{k-2}
+(FS_T, FS_W_PREV, FS_V_PREV, FS_PHI2, FS_N, FS_RES, FS_SUM, FS_BEST, FS_SETTLED, FS_D2,
+ FS_W_PREV2) = range(11)
+FS_SIZE = 11
 # fo: the FrictionEstimate fields in their order; it is also the estimate held (with
 # mu = NaN, not updated) while the regression pauses
 (FO_MU, FO_SLIP, FO_TH1, FO_TH2, FO_TH3, FO_PEAK_SLIP, FO_PEAK_MU, FO_TARGET, FO_XBS,
@@ -216,10 +239,19 @@ def friction_params(config: EstimationConfig, wheel: str, vehicle, dt: float) ->
     fp[FP_KAVG] = tau / dt * (1.0 - e1)   # mean of exp(-t/tau) over a period
     fp[FP_INV_SIGMA] = 1.0 / c.relaxation_length if c.relaxation_length > 0 else math.inf
     fp[FP_RHO] = float(c.forgetting)
-    fp[FP_K_RES] = (1.0 - math.exp(-dt / c.residual_time)) if c.residual_time > 0 else 1.0
-    fp[FP_HOLD_N] = max(1, round(c.jump_hold / dt))
+    k_res = (1.0 - math.exp(-dt / c.residual_time)) if c.residual_time > 0 else 1.0
+    fp[FP_K_RES] = k_res
+    # the CUSUM's decision level: a residual at the bound reaches it in jump_hold
+    fp[FP_SUM_H] = max(1, round(c.jump_hold / dt)) * (1.0 - c.jump_drift)
     fp[FP_SLIP_CAP], fp[FP_MARGIN] = c.slip_cap, c.margin
     fp[FP_JUMP_MIN], fp[FP_JUMP_THR] = c.jump_min, c.jump_threshold
+    fp[FP_DRIFT], fp[FP_NOISE_GATE] = c.jump_drift, c.jump_noise
+    fp[FP_K_NOISE] = 1.0 - math.exp(-dt / c.noise_time)
+    # white wheel-speed noise s_w: its second difference has variance 6 s_w^2, the
+    # measured mu carries J (n_k - n_{k-1}) / (dt r Fz), and the residual's low-pass
+    # k / (1 - (1 - k) z^-1) passes 2 k^2 / (2 - k) of a first difference's variance
+    fp[FP_NOISE_GAIN] = (fp[FP_J] / (dt * fp[FP_R]) * math.sqrt(2.0 * k_res * k_res
+                                                                / (2.0 - k_res) / 6.0))
     return fp
 
 
@@ -245,7 +277,9 @@ def friction_reset(fs, bank, fo):
     """The state before the first sample: no torque, no previous sample, no fit."""
     fs[FS_T] = 0.0                  # actuator model state (applied torque at t_k)
     fs[FS_W_PREV] = math.nan
+    fs[FS_W_PREV2] = math.nan
     fs[FS_V_PREV] = math.nan
+    fs[FS_D2] = 0.0
     bank[B_PHI1, :] = 0.0
     fs[FS_PHI2] = 0.0
     friction_restart(fs, bank)
@@ -267,7 +301,8 @@ def friction_restart(fs, bank):
     bank[B_COST, :] = 0.0
     fs[FS_N] = 0.0
     fs[FS_RES] = 0.0
-    fs[FS_OVER] = 0.0
+    fs[FS_SUM] = 0.0
+    fs[FS_SETTLED] = 0.0
     fs[FS_BEST] = 0.0
 
 
@@ -279,24 +314,35 @@ def friction_load(fp, a_hat, pitch_acc):
 
 
 @njit
-def jump_beyond(fp, res, mu_p, Fz):
-    """This sample's residual counts towards a jump (step 7).
+def jump_bound(fp, mu_p, Fz, d2):
+    """The residual's bound (step 7): ``max(jump_min, jump_threshold mu_p, jump_noise
+    s_res)``, ``s_res`` the low-passed residual's noise std for the wheel-speed noise
+    whose second difference has mean square ``d2`` (white noise assumed; the wheel's own
+    motion barely enters a second difference). Without the noise term a noisy tone ring
+    (a few tenths of rad/s, i.e. J dw/dt of tens of per cent of mu per sample) crosses a
+    bound set for the curve alone many times a second."""
+    noise = fp[FP_NOISE_GATE] * fp[FP_NOISE_GAIN] * math.sqrt(d2) / Fz
+    return max(fp[FP_JUMP_MIN], fp[FP_JUMP_THR] * max(mu_p, 0.0), noise)
 
-    ``|res| > max(jump_min, jump_threshold mu_p)``; on a light wheel (below ``LOAD_GATE``
-    of its static load) only a rise counts, ``res`` beyond that bound times
-    ``LOAD_GATE Fz0 / Fz``. The factor: a load error ``dFz`` is a mu error
-    ``mu dFz / Fz``, so the test keeps tolerating the absolute load error it tolerates at
-    ``LOAD_GATE Fz0``. Rises only: a light wheel is a rear braked behind a front on a
-    high-mu road (10-25 % of its static load), so the road change it can meet while
-    light is a rise (a test paused there missed the rear's wet-to-dry jump while the fit
-    learnt the new road); a drop under the front re-loads it first, and while it
-    re-loads the quasi-static load (25) runs ahead of the body's pitch, the measured mu
-    reads far low and the residual falls by more than a jump's worth."""
-    bound = max(fp[FP_JUMP_MIN], fp[FP_JUMP_THR] * max(mu_p, 0.0))
+
+@njit
+def jump_excess(fp, res, bound, Fz):
+    """This sample's residual in units of its bound as it enters the CUSUM (step 7).
+
+    ``|res| / bound``; on a light wheel (below ``LOAD_GATE`` of its static load) only a
+    rise counts: ``res / (bound LOAD_GATE Fz0 / Fz)``, signed (a fall drains the sum).
+    The factor: a load error ``dFz`` is a mu error ``mu dFz / Fz``, so the test keeps
+    tolerating the absolute load error it tolerates at ``LOAD_GATE Fz0``. Rises only: a
+    light wheel is a rear braked behind a front on a high-mu road (10-25 % of its static
+    load), so the road change it can meet while light is a rise (a test paused there
+    missed the rear's wet-to-dry jump while the fit learnt the new road); a drop under
+    the front re-loads it first, and while it re-loads the quasi-static load (25) runs
+    ahead of the body's pitch, the measured mu reads far low and the residual falls by
+    more than a jump's worth."""
     light = LOAD_GATE * fp[FP_FZ0]
     if Fz < light:
-        return res > bound * light / Fz
-    return abs(res) > bound
+        return res / (bound * light / Fz)
+    return abs(res) / bound
 
 
 @njit
@@ -314,10 +360,15 @@ def friction_step(fp, fs, bank, fo, w, v_hat, a_hat, valid, T_cmd_prev, armed, v
     Tc = T_cmd_prev
     T_avg = Tc + (T0 - Tc) * fp[FP_KAVG]
     fs[FS_T] = Tc + (T0 - Tc) * fp[FP_E1]
-    w_prev, v_prev = fs[FS_W_PREV], fs[FS_V_PREV]
+    w_prev, v_prev, w_prev2 = fs[FS_W_PREV], fs[FS_V_PREV], fs[FS_W_PREV2]
     ok = valid and math.isfinite(w) and math.isfinite(v_hat) and math.isfinite(a_hat)
     fs[FS_W_PREV] = w if ok else math.nan
+    fs[FS_W_PREV2] = w_prev if ok else math.nan
     fs[FS_V_PREV] = v_hat if ok else math.nan
+    if ok and math.isfinite(w_prev) and math.isfinite(w_prev2):
+        # the wheel speed's noise: mean square of its second difference
+        d2 = w - 2.0 * w_prev + w_prev2
+        fs[FS_D2] += fp[FP_K_NOISE] * (d2 * d2 - fs[FS_D2])
     if not (ok and math.isfinite(w_prev) and math.isfinite(v_prev)):
         _hold(fo)
         return
@@ -352,14 +403,17 @@ def friction_step(fp, fs, bank, fo, w, v_hat, a_hat, valid, T_cmd_prev, armed, v
     fs[FS_RES] = res
     jump = False
     if armed and abs(pitch_acc) < PITCH_ACC_GATE:
-        if jump_beyond(fp, res, mu_p, Fz):
-            fs[FS_OVER] += 1.0
-        else:
-            fs[FS_OVER] = 0.0
-        if fs[FS_OVER] >= fp[FP_HOLD_N]:
-            jump = True
+        # below JUMP_SLIP_MIN the test holds its state (see there)
+        if lam > JUMP_SLIP_MIN:
+            z = jump_excess(fp, res, jump_bound(fp, mu_p, Fz, fs[FS_D2]), Fz)
+            if abs(z) < fp[FP_DRIFT]:
+                fs[FS_SETTLED] = 1.0
+            if fs[FS_SETTLED] != 0.0:
+                fs[FS_SUM] = max(0.0, fs[FS_SUM] + z - fp[FP_DRIFT])
+                jump = fs[FS_SUM] >= fp[FP_SUM_H]
     else:
-        fs[FS_OVER] = 0.0
+        fs[FS_SUM] = 0.0
+        fs[FS_SETTLED] = 0.0
     fo[FO_MU] = y
     fo[FO_SLIP] = lam
     fo[FO_TH1] = t1

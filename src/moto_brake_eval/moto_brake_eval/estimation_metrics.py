@@ -9,6 +9,10 @@ without estimation have NaN / 0 there and give None):
   new road segment (front at ``x + l_f``, rear at ``x - l_r``, as the model places them)
   to the first jump the wheel's estimator declared from then on; None where the road
   does not change under that wheel or no jump was declared;
+* `jump_false_alarms` - per wheel, the jumps the wheel's estimator declared with no road
+  change under that wheel: each change of segment under the contact point is answered by
+  the first declaration from then on; every other declaration (before any change, or a
+  second one after it) is a false alarm;
 * `recorded_jump_delays` - the same from the record alone (a bag): the front wheel's road
   changes where the recorded ``mu_peak`` (the peak of the road under the front wheel)
   changes, the rear's one wheelbase of travel later (speed-triggered jumps included);
@@ -36,18 +40,55 @@ def jump_delays(rec, road_profile, vehicle) -> dict:
     return _delays(rec, _road_changes(rec, road_profile, vehicle))
 
 
+def _segment_changes(rec, road_profile, vehicle) -> dict:
+    """Per wheel, the samples whose contact point (front at ``x + l_f``, rear at
+    ``x - l_r``) is on another segment of the profile than at the sample before."""
+    if len(road_profile.segments) < 2:
+        return {"front": np.zeros(0, int), "rear": np.zeros(0, int)}
+    x = np.asarray(rec.x, dtype=float)
+    changes = {}
+    for wheel, offset in (("front", vehicle.l_f), ("rear", -vehicle.l_r)):
+        seg = np.array([road_profile.index_at(p + offset) for p in x])
+        changes[wheel] = np.nonzero(np.diff(seg))[0] + 1
+    return changes
+
+
 def _road_changes(rec, road_profile, vehicle) -> dict:
     """Per wheel, the first sample whose contact point is on another segment of the
     profile than the run's first sample, or None."""
-    if len(road_profile.segments) < 2:
-        return {"front": None, "rear": None}
-    x = np.asarray(rec.x, dtype=float)
-    starts = {}
-    for wheel, offset in (("front", vehicle.l_f), ("rear", -vehicle.l_r)):
-        seg = np.array([road_profile.index_at(p + offset) for p in x])
-        change = np.nonzero(np.diff(seg))[0]
-        starts[wheel] = int(change[0] + 1) if len(change) else None
-    return starts
+    return _first_changes(_segment_changes(rec, road_profile, vehicle))
+
+
+def _first_changes(changes: dict) -> dict:
+    return {wheel: int(ch[0]) if len(ch) else None for wheel, ch in changes.items()}
+
+
+def jump_false_alarms(rec, road_profile, vehicle) -> dict:
+    """``{"front": n, "rear": n}``: the jumps each wheel's estimator declared that answer
+    no road change under that wheel. In time order, a change of segment under the
+    contact point opens one answer and the first declaration from then on (at the same
+    sample too) takes it; a declaration with no open answer is a false alarm. A change
+    never answered is a missed jump (`jump_delays`), not counted here."""
+    return _false_alarms(rec, _segment_changes(rec, road_profile, vehicle))
+
+
+def _false_alarms(rec, changes: dict) -> dict:
+    out = {}
+    for wheel, flags in (("front", rec.jump_f), ("rear", rec.jump_r)):
+        declared = np.nonzero(np.asarray(flags, dtype=bool))[0]
+        # changes open answers before a declaration at the same sample takes one
+        events = sorted([(int(k), 0) for k in changes[wheel]]
+                        + [(int(k), 1) for k in declared])
+        waiting, false = False, 0
+        for _, declaration in events:
+            if not declaration:
+                waiting = True     # two changes before a declaration: one answer
+            elif waiting:
+                waiting = False
+            else:
+                false += 1
+        out[wheel] = false
+    return out
 
 
 def recorded_jump_delays(rec, wheelbase: float) -> dict:
@@ -98,7 +139,9 @@ def estimation_figures(rec, wheelbase: float) -> dict:
 
 # the figures of `ground_truth_figures`: the columns a campaign adds to every case
 GROUND_TRUTH_TYPES: dict[str, type] = {"speed_error_rms": float, "jump_delay_front_s": float,
-                                       "jump_delay_rear_s": float}
+                                       "jump_delay_rear_s": float,
+                                       "jump_false_alarms_front": int,
+                                       "jump_false_alarms_rear": int}
 
 
 def ground_truth_figures(rec, road_profile, vehicle) -> dict:
@@ -106,13 +149,18 @@ def ground_truth_figures(rec, road_profile, vehicle) -> dict:
     from `jump_delays` on ``road_profile`` (the one the run ended on,
     ``RunRecord.road_profile``) with the simulated ``vehicle``: NaN where the road does
     not change under that wheel, ``inf`` where it changes and the wheel's estimator
-    never declares a jump (a missed jump is counted, not hidden as "no change")."""
+    never declares a jump (a missed jump is counted, not hidden as "no change"), and per
+    wheel ``jump_false_alarms_*`` from `jump_false_alarms` (0 in a run without
+    estimation: no jump is ever declared there)."""
     rms = speed_error_rms(rec)
     out = {"speed_error_rms": float("nan") if rms is None else rms}
-    starts = _road_changes(rec, road_profile, vehicle)
+    changes = _segment_changes(rec, road_profile, vehicle)
+    starts = _first_changes(changes)
     delays = _delays(rec, starts)
     for wheel in ("front", "rear"):
         d = delays[wheel]
         out[f"jump_delay_{wheel}_s"] = (float("nan") if starts[wheel] is None
                                         else float("inf") if d is None else d)
+    for wheel, n in _false_alarms(rec, changes).items():
+        out[f"jump_false_alarms_{wheel}"] = n
     return out
