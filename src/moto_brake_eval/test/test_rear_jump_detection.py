@@ -9,8 +9,8 @@ not declare one.
 import numpy as np
 import pytest
 from moto_brake_control.estimation_config import EstimationConfig
-from moto_brake_control.friction_estimator import (FP_FZ0, LOAD_GATE, friction_params,
-                                                   jump_beyond)
+from moto_brake_control.friction_estimator import (FP_FZ0, FP_J, FP_K_RES, FP_R, LOAD_GATE,
+                                                   friction_params, jump_bound, jump_excess)
 from moto_brake_eval.closed_loop import run_offline
 from moto_brake_eval.estimation_metrics import jump_delays
 from moto_brake_sim.params import load_vehicle
@@ -36,18 +36,36 @@ def test_rear_low_to_high_jump_detected_within_100ms(compiled):
 
 
 def test_light_wheel_counts_a_rise_against_a_load_scaled_bound_and_no_drop():
-    fp = friction_params(EstimationConfig(), "rear", VEH, 1e-3)
     c = EstimationConfig()
+    fp = friction_params(c, "rear", VEH, 1e-3)
     mu_p = 1.0
-    bound = max(c.jump_min, c.jump_threshold * mu_p)
     full = fp[FP_FZ0]
-    # a loaded wheel: either sign beyond the bound
-    assert jump_beyond(fp, 1.01 * bound, mu_p, full)
-    assert jump_beyond(fp, -1.01 * bound, mu_p, full)
-    assert not jump_beyond(fp, 0.99 * bound, mu_p, full)
-    # at a sixth of its static load: the bound x LOAD_GATE / (1/6), rises only
+    bound = jump_bound(fp, mu_p, full, 0.0)       # no wheel-speed noise
+    assert bound == max(c.jump_min, c.jump_threshold * mu_p)
+    # a loaded wheel: either sign, in units of the bound
+    assert jump_excess(fp, 1.5 * bound, bound, full) == pytest.approx(1.5)
+    assert jump_excess(fp, -1.5 * bound, bound, full) == pytest.approx(1.5)
+    # at a sixth of its static load: the bound x LOAD_GATE / (1/6), signed (a fall drains)
     light = full / 6.0
     scaled = bound * LOAD_GATE * 6.0
-    assert jump_beyond(fp, 1.01 * scaled, mu_p, light)
-    assert not jump_beyond(fp, 0.99 * scaled, mu_p, light)
-    assert not jump_beyond(fp, -10.0 * scaled, mu_p, light)
+    assert jump_excess(fp, scaled, bound, light) == pytest.approx(1.0)
+    assert jump_excess(fp, -10.0 * scaled, bound, light) == pytest.approx(-10.0)
+
+
+def test_the_noise_floor_is_the_low_passed_residual_std_of_white_wheel_speed_noise():
+    """`jump_bound`'s noise term against a simulation of what it models: white noise on
+    the wheel speed, through J dw/dt / (r Fz) and the residual's low-pass."""
+    c = EstimationConfig()
+    dt, Fz, s_w = 1e-3, 2000.0, 0.3
+    fp = friction_params(c.replace(jump_min=0.0, jump_threshold=0.0, jump_noise=1.0),
+                         "front", VEH, dt)
+    n = np.random.default_rng(7).normal(0.0, s_w, 400_000)
+    mu_noise = fp[FP_J] * np.diff(n) / dt / (fp[FP_R] * Fz)
+    k = fp[FP_K_RES]
+    lp = np.empty_like(mu_noise)
+    acc = 0.0
+    for i, y in enumerate(mu_noise):
+        acc += k * (y - acc)
+        lp[i] = acc
+    d2 = float(np.mean(np.diff(n, 2) ** 2))
+    assert jump_bound(fp, 1.0, Fz, d2) == pytest.approx(float(np.std(lp[1000:])), rel=0.02)

@@ -1,0 +1,66 @@
+"""The suite's mu jumps at 10 m/s (the lowest speed band edge) with `abs`: each wheel's
+jump declared within 100 ms of that wheel reaching the new road (issue 15's must-show),
+against the road profile the run ended on, and no declaration before it.
+
+At 10 m/s the wheel's slip dynamics outrun the tyre's relaxation, so the residual of a
+jump is lower and longer than at 25 m/s; the CUSUM jump test (docs/control.md, "Mu jump")
+is what declares these. Two rear wheels cannot see their road change within 100 ms and are
+pinned as such (strict xfail: a fix shows up as a pass): the rear of dry -> wet asphalt is
+braked at a slip below 0.01 for 0.2 s after the change (dry and wet asphalt carry the same
+mu there), and the rear of dry asphalt -> wet cobblestone re-loads as the front meets the
+new road and its re-load transient is declared as a jump 0.1 s before the rear gets there
+(docs/control.md, "Limits")."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+from moto_brake_campaign.case import record_case
+from moto_brake_campaign.cases import generate
+from moto_brake_campaign.spec import load_spec
+from moto_brake_eval.estimation_metrics import ground_truth_figures
+
+SUITE = Path(__file__).resolve().parents[1] / "config" / "campaigns" / "suite.yaml"
+LIMIT = 0.1
+
+
+def _case(jump: list[str]):
+    spec = load_spec(SUITE)
+    for case in generate(spec):
+        road = case.values.get("road")
+        if (case.values.get("controller") == "abs" and isinstance(road, dict)
+                and road.get("jump") == jump and road.get("at_v") == 10.0):
+            return case
+    raise AssertionError(f"the suite has no abs case with the jump {jump} at 10 m/s")
+
+
+_FIGURES: dict = {}
+
+
+def _figures(jump: tuple[str, str]) -> dict:
+    if jump not in _FIGURES:
+        rec, _, (_, _, vehicle) = record_case(_case(list(jump)))
+        _FIGURES[jump] = ground_truth_figures(rec, rec.road_profile, vehicle)
+    return _FIGURES[jump]
+
+
+WHEELS = [(("dry_asphalt", "wet_asphalt"), "front"),
+          (("wet_asphalt", "dry_asphalt"), "front"),
+          (("wet_asphalt", "dry_asphalt"), "rear"),
+          (("dry_asphalt", "wet_cobblestone"), "front"),
+          pytest.param(("dry_asphalt", "wet_asphalt"), "rear",
+                       marks=pytest.mark.xfail(strict=True, reason="rear barely braked: "
+                                               "the change is not observable for 0.2 s")),
+          pytest.param(("dry_asphalt", "wet_cobblestone"), "rear",
+                       marks=pytest.mark.xfail(strict=True, reason="the rear's re-load "
+                                               "transient is declared before the change"))]
+
+
+@pytest.mark.parametrize(("jump", "wheel"), WHEELS)
+def test_a_10_mps_jump_is_declared_within_100_ms(jump, wheel):
+    fig = _figures(jump)
+    delay = fig[f"jump_delay_{wheel}_s"]
+    assert not math.isnan(delay)              # the road changed under this wheel
+    assert 0.0 <= delay <= LIMIT, f"{jump} {wheel}: declared {1e3 * delay:.0f} ms after"
+    assert fig[f"jump_false_alarms_{wheel}"] == 0
