@@ -80,8 +80,8 @@ def estimation_summary(ok: list[dict]) -> dict:
     from moto_brake_eval.estimation_metrics import GROUND_TRUTH_TYPES
     have = [r for r in ok if all(r.get(k) is not None for k in GROUND_TRUTH_TYPES
                                  if k not in FALSE_ALARM_KEYS)]
-    out = {"speed_error_rms_max": _finite_max(r["speed_error_rms"] for r in have),
-           "figures_missing_runs": len(ok) - len(have)}
+    out: dict = {"speed_error_rms_max": _finite_max(r["speed_error_rms"] for r in have),
+                 "figures_missing_runs": len(ok) - len(have)}
     for wheel in ("front", "rear"):
         # NaN: the road did not change under this wheel; inf: changed, never declared
         delays = [r[f"jump_delay_{wheel}_s"] for r in have]
