@@ -346,6 +346,18 @@ def jump_excess(fp, res, bound, Fz):
 
 
 @njit
+def jump_cusum(fp, fs, z):
+    """One sample of the CUSUM (step 7) on ``z`` (`jump_excess`); True: a jump. The sum
+    counts once ``|z|`` has been below the drift since the test was armed."""
+    if abs(z) < fp[FP_DRIFT]:
+        fs[FS_SETTLED] = 1.0
+    if fs[FS_SETTLED] == 0.0:
+        return False
+    fs[FS_SUM] = max(0.0, fs[FS_SUM] + z - fp[FP_DRIFT])
+    return fs[FS_SUM] >= fp[FP_SUM_H]
+
+
+@njit
 def _hold(fo):
     fo[FO_MU] = math.nan
     fo[FO_JUMP] = 0.0
@@ -405,12 +417,8 @@ def friction_step(fp, fs, bank, fo, w, v_hat, a_hat, valid, T_cmd_prev, armed, v
     if armed and abs(pitch_acc) < PITCH_ACC_GATE:
         # below JUMP_SLIP_MIN the test holds its state (see there)
         if lam > JUMP_SLIP_MIN:
-            z = jump_excess(fp, res, jump_bound(fp, mu_p, Fz, fs[FS_D2]), Fz)
-            if abs(z) < fp[FP_DRIFT]:
-                fs[FS_SETTLED] = 1.0
-            if fs[FS_SETTLED] != 0.0:
-                fs[FS_SUM] = max(0.0, fs[FS_SUM] + z - fp[FP_DRIFT])
-                jump = fs[FS_SUM] >= fp[FP_SUM_H]
+            jump = jump_cusum(fp, fs, jump_excess(fp, res, jump_bound(fp, mu_p, Fz,
+                                                                      fs[FS_D2]), Fz))
     else:
         fs[FS_SUM] = 0.0
         fs[FS_SETTLED] = 0.0

@@ -9,8 +9,9 @@ not declare one.
 import numpy as np
 import pytest
 from moto_brake_control.estimation_config import EstimationConfig
-from moto_brake_control.friction_estimator import (FP_FZ0, FP_J, FP_K_RES, FP_R, LOAD_GATE,
-                                                   friction_params, jump_bound, jump_excess)
+from moto_brake_control.friction_estimator import (FP_FZ0, FP_J, FP_K_RES, FP_R, FS_SIZE,
+                                                   LOAD_GATE, friction_params, jump_bound,
+                                                   jump_cusum, jump_excess)
 from moto_brake_eval.closed_loop import run_offline
 from moto_brake_eval.estimation_metrics import jump_delays
 from moto_brake_sim.params import load_vehicle
@@ -69,3 +70,33 @@ def test_the_noise_floor_is_the_low_passed_residual_std_of_white_wheel_speed_noi
         lp[i] = acc
     d2 = float(np.mean(np.diff(n, 2) ** 2))
     assert jump_bound(fp, 1.0, Fz, d2) == pytest.approx(float(np.std(lp[1000:])), rel=0.02)
+
+
+def _samples_to_jump(fp, zs):
+    """The first sample (1-based) at which the CUSUM declares, or None."""
+    fs = np.zeros(FS_SIZE)
+    for i, z in enumerate(zs, 1):
+        if jump_cusum(fp, fs, z):
+            return i
+    return None
+
+
+def test_the_cusum_declares_a_residual_at_its_bound_in_jump_hold_and_sums_a_lower_one():
+    c = EstimationConfig()
+    dt = 1e-3
+    fp = friction_params(c, "front", VEH, dt)
+    hold = round(c.jump_hold / dt)
+    settle = [0.0]                       # the residual has been within the drift
+    assert _samples_to_jump(fp, settle + [1.0] * 50) == 1 + hold
+    assert _samples_to_jump(fp, settle + [2.0] * 50) == 1 + int(np.ceil(
+        hold * (1 - c.jump_drift) / (2.0 - c.jump_drift)))
+    # 0.8 of the bound: a level test never fires, the sum does, later
+    n = _samples_to_jump(fp, settle + [0.8] * 100)
+    assert n == 1 + int(np.ceil(hold * (1 - c.jump_drift) / (0.8 - c.jump_drift) - 1e-9))
+    # at or below the drift: never
+    assert _samples_to_jump(fp, settle + [c.jump_drift] * 10_000) is None
+    # not settled since arming (the search's residual still decaying): nothing counts
+    assert _samples_to_jump(fp, [3.0] * 100) is None
+    # an excursion drained by a quiet stretch does not add up with a later one
+    burst = [1.0] * (hold - 1)
+    assert _samples_to_jump(fp, settle + burst + [0.0] * 10 + burst) is None
