@@ -1,8 +1,8 @@
 """The cut-out hand-back of `abs` on ice with a speed estimate that reads low.
 
 An accelerometer bias of -0.02 m/s^2 (it reads more deceleration than there is) makes
-the dead-reckoned speed ~1.8 m/s low after the 50 s stop, so the ABS hands back at a
-true speed of ~4.8 m/s, well above the 3 m/s cut-out; wheel-speed noise as in the
+the dead-reckoned speed ~1 m/s low after the 50 s stop, so the ABS hands back at a
+true speed of ~4 m/s, well above the 3 m/s cut-out; wheel-speed noise as in the
 robustness campaign. Ice has no friction peak (mu saturates at 0.05): the plain mean of
 the limit cycle, held, decelerates the wheel into a lock above the true cut-out; the
 shipped hand-back (`handback_margin`, `handback_slip`) keeps the wheel rolling to the
@@ -30,15 +30,16 @@ def _biased_ice(seed: int):
 
 
 # seeds whose plain-mean hand-back locks (with the deep-slip dump acting down to the
-# cut-out the recent mean is lower, and seed 2's no longer does)
-@pytest.mark.parametrize("seed", [1, 3])
+# cut-out the recent mean is lower, and seed 2's no longer does; since the jump test no
+# longer declares false jumps on noisy ice, seed 1's does not either)
+@pytest.mark.parametrize("seed", [3, 4])
 def test_ice_stop_with_a_low_speed_estimate_does_not_lock_at_the_hand_back(seed):
     scenario = _biased_ice(seed)
     abs_cfg = load_controller_config("abs")
     rec = run_offline(scenario, abs_cfg)
     fig = evaluate(rec)
     k = int(np.argmax(np.asarray(rec.mode_f) == MODE_CUTOUT))
-    assert rec.v[k] > 4.0 and rec.v_hat[k] < 3.05        # handed back early (estimate low)
+    assert rec.v[k] > 3.9 and rec.v_hat[k] < 3.05        # handed back early (estimate low)
     assert fig["stopped"] and fig["lock_events"] == 0   # no lock > 20 ms above the TRUE 3 m/s
     # the held torque is a defined one, > 0: what the road carries, not 0
     assert np.all(np.asarray(rec.torque_cmd_f)[k:] > 0.0)
