@@ -80,6 +80,13 @@ class EstimationConfig:
                               lo=1e-3, hi=100.0)
     restart_factor: float = param(0.5, "auto: search restart at this fraction of lambda* "
                                   "after a mu jump", lo=0.0, hi=1.0)
+    probe_slip: float = param(0.01, "auto: after the search, lambda* + probe_slip is tried "
+                              "in every other window and the offset moves by it "
+                              "(perturb and observe); 0 = off", lo=0.0, hi=0.2)
+    probe_time: float = param(0.25, "auto: length of a probe window", "s", lo=0.01,
+                              hi=10.0)
+    probe_gain: float = param(0.005, "auto: change of the window's mean mu, relative, that "
+                              "moves the offset", lo=0.0, hi=1.0)
     prefill_rate: float = param(0.0, "auto: extra torque rate of the first application "
                                 "(brake apply); 0 = off", "N m/s", lo=0.0, hi=1e6)
     dump_slip: float = param(0.0, "auto: as the slip passes lambda* + dump_slip the torque is "

@@ -15,8 +15,22 @@ the same way):
   reach beyond the point the policy will sit at, so the target is interpolated, not
   extrapolated);
 * TRACK - lambda* follows the fitted target slip (the smallest slip where mu is
-  ``(1 - margin)`` of its fitted peak) with the rate limit ``track_rate``; the
-  estimator's jump test is armed.
+  ``(1 - margin)`` of its fitted peak) plus a learnt offset, with the rate limit
+  ``track_rate``; the estimator's jump test is armed. The offset comes from a
+  perturb-and-observe probe (the hill-climbing form of extremum seeking on the
+  friction; Drakunov, Ozguner, Dix & Ashrafi, "ABS control using optimum search via
+  sliding modes", IEEE TCST 3(1), 1995, search the slip of the largest mu the same way,
+  by the sign of the change of mu): windows of ``probe_time`` alternate between lambda*
+  and lambda* + ``probe_slip``; each window's mean measured mu (after ``PROBE_SETTLE``
+  of the window, the slip loop's settling) is compared with the one before it, and a
+  probe that gained (lost) more than ``probe_gain`` of mu moves the offset up (down) by
+  ``probe_slip``. Why not the fit alone: where the actuator is slower than the
+  estimator's model, the modelled torque leads the real one by ``delay x dT/dt``, in
+  phase with the slip's limit cycle, and the fitted curve flattens with its peak at
+  the cycle's low end (docs/control.md, Limits); over a window the torque error's mean
+  is ~0 and the ``J dw/dt`` part of the measured mu sums to ``J (w_end - w_start)``,
+  so a window's mean mu is the friction the set-point actually gets, noise and model
+  lag averaged out.
 
 A mu jump (declared by the estimator) sends the policy back to SEARCH from
 ``restart_factor`` x the current lambda*: lambda* is held there until the slip has come
@@ -32,7 +46,7 @@ import numpy as np
 from moto_brake_jit import njit
 
 from .estimation_config import EstimationConfig
-from .friction_estimator import (FO_JUMP, FO_SAMPLES, FO_SLIP, FO_SIZE, FO_TARGET,
+from .friction_estimator import (FO_JUMP, FO_MU, FO_SAMPLES, FO_SLIP, FO_SIZE, FO_TARGET,
                                  FO_UPDATED, FrictionEstimate)
 
 SEARCH, TRACK = 0, 1
@@ -42,11 +56,17 @@ PHASE_NAMES = ("SEARCH", "TRACK")
 
 # pp: parameters of `policy_step`
 (PP_SEARCH_START, PP_SEARCH_RATE, PP_DT, PP_SLIP_CAP, PP_CONFIRM, PP_TRACK_RATE,
- PP_RESTART) = range(7)
-PP_SIZE = 7
-# ps: state
-PS_PHASE, PS_SETPOINT, PS_JUMPS, PS_LOW, PS_WAITING, PS_RESTART_FIT, PS_SLIP_LP = range(7)
-PS_SIZE = 7
+ PP_RESTART, PP_PROBE_SLIP, PP_PROBE_N, PP_PROBE_GAIN) = range(10)
+PP_SIZE = 10
+# ps: state; the probe's: PS_OFFSET learnt offset, PS_PROBING 1 in a window at
+# lambda* + probe_slip, PS_PN samples of the window, PS_PSUM / PS_PCNT the sum and count
+# of its measured mu after the settling, PS_MU_BASE the previous window's mean
+(PS_PHASE, PS_SETPOINT, PS_JUMPS, PS_LOW, PS_WAITING, PS_RESTART_FIT, PS_SLIP_LP,
+ PS_OFFSET, PS_PROBING, PS_PN, PS_PSUM, PS_PCNT, PS_MU_BASE) = range(13)
+PS_SIZE = 13
+# the first part of a probe window left out of its mean: the slip loop settling at the
+# new lambda* (actuator ~16 ms, tyre relaxation sigma/v ~10-30 ms)
+PROBE_SETTLE = 0.2
 # the search lead is taken from the slip low-passed over this many samples: with a tone
 # ring counted over a few ms the slip reads +-0.1-0.2 per sample, and the lead taken from
 # the raw reading let lambda* climb along the noise's upper envelope (far past the peak
@@ -60,6 +80,8 @@ def policy_params(config: EstimationConfig, dt: float) -> np.ndarray:
     pp[PP_SEARCH_START], pp[PP_SEARCH_RATE], pp[PP_DT] = c.search_start, c.search_rate, dt
     pp[PP_SLIP_CAP], pp[PP_CONFIRM], pp[PP_TRACK_RATE] = c.slip_cap, c.confirm_slip, c.track_rate
     pp[PP_RESTART] = c.restart_factor
+    pp[PP_PROBE_SLIP], pp[PP_PROBE_GAIN] = c.probe_slip, c.probe_gain
+    pp[PP_PROBE_N] = max(1, round(c.probe_time / dt))
     return pp
 
 
@@ -72,6 +94,46 @@ def policy_reset(pp, ps):
     ps[PS_WAITING] = 0.0       # after a jump: until the slip is back down at lambda*
     ps[PS_RESTART_FIT] = 0.0   # tells the owner to restart the friction fit now
     ps[PS_SLIP_LP] = 0.0       # the slip, low-passed (the search lead)
+    ps[PS_OFFSET] = 0.0
+    probe_restart(ps)
+
+
+@njit
+def probe_restart(ps):
+    """The probe starts again from a window at lambda*, with no mean to compare."""
+    ps[PS_PROBING] = 0.0
+    ps[PS_PN] = 0.0
+    ps[PS_PSUM] = 0.0
+    ps[PS_PCNT] = 0.0
+    ps[PS_MU_BASE] = math.nan
+
+
+@njit
+def probe_step(pp, ps, mu):
+    """One TRACK sample of the perturb-and-observe probe (module docstring) on this
+    sample's measured mu (NaN: not measured); moves ``PS_OFFSET`` at a window's end."""
+    n = pp[PP_PROBE_N]
+    ps[PS_PN] += 1.0
+    if ps[PS_PN] > PROBE_SETTLE * n and math.isfinite(mu):
+        ps[PS_PSUM] += mu
+        ps[PS_PCNT] += 1.0
+    if ps[PS_PN] < n:
+        return
+    mean = ps[PS_PSUM] / ps[PS_PCNT] if ps[PS_PCNT] > 0.0 else math.nan
+    prev = ps[PS_MU_BASE]
+    if math.isfinite(mean) and math.isfinite(prev):
+        # the sign of the change of mu with the slip: probe window minus the window at
+        # lambda* before it, or (a window at lambda*) the probe before it minus this one
+        gain = mean - prev if ps[PS_PROBING] != 0.0 else prev - mean
+        if gain > pp[PP_PROBE_GAIN] * abs(prev):
+            ps[PS_OFFSET] += pp[PP_PROBE_SLIP]
+        elif gain < -pp[PP_PROBE_GAIN] * abs(prev):
+            ps[PS_OFFSET] -= pp[PP_PROBE_SLIP]
+    ps[PS_MU_BASE] = mean
+    ps[PS_PROBING] = 1.0 - ps[PS_PROBING]
+    ps[PS_PN] = 0.0
+    ps[PS_PSUM] = 0.0
+    ps[PS_PCNT] = 0.0
 
 
 @njit
@@ -86,6 +148,8 @@ def policy_step(pp, ps, fo, active):
         ps[PS_SETPOINT] = max(pp[PP_SEARCH_START], pp[PP_RESTART] * ps[PS_SETPOINT])
         ps[PS_LOW] = math.inf
         ps[PS_WAITING] = 1.0
+        ps[PS_OFFSET] = 0.0
+        probe_restart(ps)
         return ps[PS_SETPOINT]
     if not active:
         return ps[PS_SETPOINT]
@@ -119,8 +183,11 @@ def policy_step(pp, ps, fo, active):
                 and ps[PS_LOW] <= tgt - pp[PP_CONFIRM]:
             ps[PS_PHASE] = TRACK
         return sp
+    if pp[PP_PROBE_SLIP] > 0.0 and updated:
+        probe_step(pp, ps, fo[FO_MU])
     tgt = fo[FO_TARGET]
     if math.isfinite(tgt):
+        tgt += ps[PS_OFFSET] + (pp[PP_PROBE_SLIP] if ps[PS_PROBING] != 0.0 else 0.0)
         tgt = min(max(tgt, pp[PP_SEARCH_START]), pp[PP_SLIP_CAP])
         step = pp[PP_TRACK_RATE] * pp[PP_DT]
         ps[PS_SETPOINT] += min(max(tgt - ps[PS_SETPOINT], -step), step)
