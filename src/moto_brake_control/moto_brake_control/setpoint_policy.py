@@ -190,8 +190,9 @@ def policy_step(pp, ps, fo, active):
         # anti-windup: the offset never takes lambda* beyond [search_start, slip_cap]
         # (an offset learnt while the fit came down from a first search far past the
         # peak would otherwise hold lambda* at search_start once the fit is right)
-        ps[PS_OFFSET] = min(max(ps[PS_OFFSET], pp[PP_SEARCH_START] - tgt),
-                            pp[PP_SLIP_CAP] - tgt)
+        # (and, the fit's own target out of that range, no further from 0 than it was)
+        ps[PS_OFFSET] = min(max(ps[PS_OFFSET], min(0.0, pp[PP_SEARCH_START] - tgt)),
+                            max(0.0, pp[PP_SLIP_CAP] - tgt))
         tgt += ps[PS_OFFSET] + (pp[PP_PROBE_SLIP] if ps[PS_PROBING] != 0.0 else 0.0)
         tgt = min(max(tgt, pp[PP_SEARCH_START]), pp[PP_SLIP_CAP])
         step = pp[PP_TRACK_RATE] * pp[PP_DT]
