@@ -1,0 +1,74 @@
+"""The `auto` set-point's probe on a noisy snow stop with a slow, delayed actuator.
+
+Wheel-speed noise (0.35 rad/s, as in the robustness campaign) drives the slip loop into
+a limit cycle, and an actuator at 7.5 Hz with 3 ms of delay (the estimator's model: 10 Hz,
+none) makes the modelled torque lead the real one in phase with that cycle: the fitted
+curve flattens and its target sits at the cycle's low end, below the slip where snow's
+mu reaches 97 % of its peak (docs/control.md, Limits). The perturb-and-observe probe
+judges lambda* by the friction it actually gets (a window's mean measured mu) and takes
+lambda* into the band where mu is within 3 % of the peak, and the stop is shorter.
+"""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from moto_brake_control.config import load_controller_config
+from moto_brake_eval.closed_loop import nominal_vehicle, run_offline
+from moto_brake_eval.metrics import evaluate
+from moto_brake_sim.scenario import load_scenario
+
+# snow (config/roads.yaml), Burckhardt (24)
+SNOW = (0.1946, 94.129, 0.0646)
+
+
+def _mu(lam):
+    t1, t2, t3 = SNOW
+    return t1 * (1.0 - math.exp(-t2 * lam)) - t3 * lam
+
+
+def _band(q):
+    """The slips on either side of snow's peak where mu is ``q`` of the peak."""
+    t1, t2, t3 = SNOW
+    peak = math.log(t1 * t2 / t3) / t2
+    goal = q * _mu(peak)
+
+    def root(lo, hi, rising):
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            if (_mu(mid) >= goal) == rising:
+                hi = mid
+            else:
+                lo = mid
+        return 0.5 * (lo + hi)
+    return root(0.0, peak, True), root(peak, 1.0, False)
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_probe_takes_a_noisy_snow_stop_with_a_slow_actuator_to_the_peak(seed):
+    base = load_scenario("emergency_snow")
+    scenario = base.replace(sensors=dataclasses.replace(
+        base.sensors, seed=seed, noise={"w_f": 0.35, "w_r": 0.35, "v": 0.0}))
+    vehicle = dataclasses.replace(nominal_vehicle(), actuator_bandwidth_hz=7.5,
+                                  actuator_delay_s=0.003)
+    cfg = load_controller_config("abs")
+    off = cfg.replace(estimation=cfg.estimation.replace(probe_slip=0.0))
+    lo, hi = _band(0.97)
+    ratio = {}
+    for name, c in (("probe", cfg), ("off", off)):
+        rec = run_offline(scenario, c, vehicle=vehicle)
+        fig = evaluate(rec)
+        assert fig["stopped"] and fig["lock_events"] == 0
+        ratio[name] = fig["distance_ratio"]
+        # the stop after the first application, above the low-speed end
+        m = (np.asarray(rec.t) > 1.0) & (np.asarray(rec.v) > 5.0)
+        sp = float(np.median(np.asarray(rec.setpoint_f)[m]))
+        target = float(np.median(np.asarray(rec.target_f)[m]))
+        # the fit's own target is biased low in both runs (the premise)
+        assert target < lo
+        if name == "probe":
+            assert lo <= sp <= hi, (sp, lo, hi)
+        else:
+            assert sp < lo
+    assert ratio["probe"] < ratio["off"] - 0.05, ratio
