@@ -9,7 +9,8 @@ the same way):
   ``slip_cap`` and at the measured slip + 0.03; only while the estimator has data,
   so a wheel whose load is gone does not ramp on, and only once the slip has come down
   to lambda* in this search) while `friction_estimator` fits the curve; the search ends when the
-  measured slip has passed the fitted target slip by ``confirm_slip``, with lambda*
+  measured slip, low-passed (``LEAD_FILTER``), has passed the fitted target slip by
+  ``confirm_slip``, with lambda*
   itself at or above the target, the slip below the target earlier in the same search
   and 30 regression samples since the start (the data then
   reach beyond the point the policy will sit at, so the target is interpolated, not
@@ -177,8 +178,11 @@ def policy_step(pp, ps, fo, active):
         # the set-point itself must have come up to the target (after a jump the slip
         # can sit high while the fresh fit has seen nothing of the new road)
         # and the slip must have been below the target in this search: the fit has
-        # then seen the curve on both sides of the point the policy will sit at
-        if updated and math.isfinite(tgt) and slip >= tgt + pp[PP_CONFIRM] \
+        # then seen the curve on both sides of the point the policy will sit at; the
+        # slip that passes the target is the low-passed one (`LEAD_FILTER`): a noisy
+        # wheel speed, or the first application's overshoot, put a raw sample past a
+        # young fit's target and ended the search long before the peak of a flat curve
+        if updated and math.isfinite(tgt) and ps[PS_SLIP_LP] >= tgt + pp[PP_CONFIRM] \
                 and sp >= tgt and fo[FO_SAMPLES] >= MIN_SAMPLES \
                 and ps[PS_LOW] <= tgt - pp[PP_CONFIRM]:
             ps[PS_PHASE] = TRACK

@@ -71,3 +71,27 @@ def test_the_offset_never_holds_lambda_star_outside_search_start_and_the_cap():
     fo[FO_TARGET] = 0.5 * CFG.search_start
     policy_step(pp, ps, fo, True)
     assert ps[PS_OFFSET] == 0.0
+
+
+def _search_sample(pp, ps, slip, target):
+    fo = np.zeros(FO_SIZE)
+    fo[FO_TARGET], fo[FO_SLIP], fo[FO_MU], fo[FO_UPDATED], fo[FO_SAMPLES] = \
+        target, slip, 0.2, 1.0, 100.0
+    return policy_step(pp, ps, fo, True)
+
+
+def test_a_search_is_not_ended_by_one_noisy_slip_sample_past_the_target():
+    """The search ends on the low-passed slip: a single reading past the target (a tone
+    ring's noise, the first application's overshoot) is no evidence that the wheel has
+    passed it; a slip that stays past it is."""
+    pp, ps = _policy()
+    target = 0.08
+    sp = ps[PS_SETPOINT]
+    for _ in range(500):                      # the slip following lambda* up the ramp
+        sp = _search_sample(pp, ps, min(sp, target) - 0.005, target)
+    assert sp >= target and ps[PS_PHASE] != TRACK
+    _search_sample(pp, ps, 0.30, target)      # one sample far past it
+    assert ps[PS_PHASE] != TRACK
+    for _ in range(100):                      # the slip past the target for 0.1 s
+        _search_sample(pp, ps, target + 2 * CFG.confirm_slip, target)
+    assert ps[PS_PHASE] == TRACK

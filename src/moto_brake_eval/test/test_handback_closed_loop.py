@@ -32,9 +32,9 @@ def _biased_ice(seed: int):
 # seeds whose plain-mean hand-back locks (with the deep-slip dump acting down to the
 # cut-out the recent mean is lower, and seed 2's no longer does; since the jump test no
 # longer declares false jumps on noisy ice, seed 1's does not either; with the set-point's
-# probe moving lambda* on ice, seed 4's does not, seed 2's does again; the shipped
-# hand-back kept seeds 1-8 lock-free)
-@pytest.mark.parametrize("seed", [2, 3])
+# probe moving lambda* on ice and the search ended on the low-passed slip, seeds 3 and 4's
+# do not, 2, 5, 7 and 8's do; the shipped hand-back kept seeds 1-10 lock-free)
+@pytest.mark.parametrize("seed", [2, 5])
 def test_ice_stop_with_a_low_speed_estimate_does_not_lock_at_the_hand_back(seed):
     scenario = _biased_ice(seed)
     abs_cfg = load_controller_config("abs")
