@@ -38,7 +38,8 @@ class EstimationConfig:
     tilt_compensation: bool = param(True, "remove g sin(pitch) from the accelerometer with "
                                     "the integrated pitch rate")
     noise_time: float = param(0.05, "averaging time of each wheel speed's online noise "
-                              "estimate", "s", lo=1e-3, hi=10.0)
+                              "estimate (speed_step; the jump test's bound in friction_step)",
+                              "s", lo=1e-3, hi=10.0)
     innovation_gate: float = param(3.0, "a wheel speed corrects the estimate only beyond this "
                                    "many of its noise standard deviations (speed_step)",
                                    lo=0.0, hi=100.0)
@@ -57,8 +58,13 @@ class EstimationConfig:
                                   lo=0.0, hi=10.0)
     jump_min: float = param(0.04, "smallest |residual| that declares a mu jump", lo=0.0,
                             hi=10.0)
-    jump_hold: float = param(0.005, "time the residual must stay beyond the threshold", "s",
-                             lo=0.0, hi=1.0)
+    jump_hold: float = param(0.005, "jump test (CUSUM): time a residual at its bound takes to "
+                             "declare a jump", "s", lo=0.0, hi=1.0)
+    jump_drift: float = param(0.5, "jump test (CUSUM): residual / bound below this drains the "
+                              "sum (the test's drift)", lo=0.0, hi=0.99)
+    jump_noise: float = param(4.0, "jump test: the bound is at least this many noise standard "
+                              "deviations of the residual (from the wheel speed's noise)",
+                              lo=0.0, hi=100.0)
     # -- set-point policy (setpoint_policy.py)
     setpoint_policy: str = param("scenario", "who chooses the slip set-point",
                                  choices=SETPOINT_POLICIES)
@@ -74,6 +80,13 @@ class EstimationConfig:
                               lo=1e-3, hi=100.0)
     restart_factor: float = param(0.5, "auto: search restart at this fraction of lambda* "
                                   "after a mu jump", lo=0.0, hi=1.0)
+    probe_slip: float = param(0.01, "auto: after the search, lambda* + probe_slip is tried "
+                              "in every other window and the offset moves by it "
+                              "(perturb and observe); 0 = off", lo=0.0, hi=0.2)
+    probe_time: float = param(0.25, "auto: length of a probe window", "s", lo=0.01,
+                              hi=10.0)
+    probe_gain: float = param(0.005, "auto: change of the window's mean mu, relative, that "
+                              "moves the offset", lo=0.0, hi=1.0)
     prefill_rate: float = param(0.0, "auto: extra torque rate of the first application "
                                 "(brake apply); 0 = off", "N m/s", lo=0.0, hi=1e6)
     dump_slip: float = param(0.0, "auto: as the slip passes lambda* + dump_slip the torque is "
