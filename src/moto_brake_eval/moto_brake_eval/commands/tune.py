@@ -34,9 +34,14 @@ def _tune(args) -> int:
                   scheduler=args.scheduler)
     for t in report["trials"]:
         params = ", ".join(f"{k}={v:.4g}" for k, v in t["parameters"].items())
-        print(f"trial {t['trial']:3d}: objective {t['objective']:.4f}  failed {t['failed']} "
-              f"lock_runs {t['lock_runs']} lift_runs {t['lift_runs']} "
-              f"pitch_over {t['pitch_over_runs']}  {params}")
+        if "refused" in t:
+            print(f"trial {t['trial']:3d}: refused ({t['refused']})  {params}")
+            continue
+        figs = " ".join(f"{k} {v:.4f}" for k, v in t["figures"].items())
+        counts = " ".join(f"{c}: " + " ".join(f"{k} {n}" for k, n in cnt.items())
+                          for c, cnt in t["counts"].items())
+        print(f"trial {t['trial']:3d}: objective {t['objective']:.4f}"
+              f"{'' if t['feasible'] else ' (infeasible)'}  {figs}  [{counts}]  {params}")
     best = report["best"]
     if best is None:
         print("no feasible trial (every trial failed, locked or went over)")
