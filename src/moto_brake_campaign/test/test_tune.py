@@ -163,3 +163,21 @@ def test_campaign_and_campaigns_are_exclusive(tmp_path):
     p.write_text("campaign: tiny.yaml\n" + p.read_text())
     with pytest.raises(ConfigError, match="campaigns"):
         load_tune_spec(p)
+
+
+def test_a_tune_over_two_campaigns_scores_each_and_starts_from_the_file(tmp_path):
+    """One serial trial over two campaigns: each campaign's results in its own directory,
+    the objective is the terms of those results, trial 0 carries the file's own kp."""
+    from moto_brake_control.config import load_controller_config as load
+    spec = load_tune_spec(_multi(tmp_path, "  - {campaign: a, metric: distance_ratio, "
+                                 "stat: max}\n  - {campaign: b, metric: J_s, stat: median, "
+                                 "weight: 0.5}\n"))
+    report = tune(spec, tmp_path / "out", serial=True)
+    (t,) = report["trials"]
+    assert t["parameters"] == own_values(spec) == {"pi.kp": load("pi").baseline.kp}
+    rows = {c: read_results(tmp_path / "out" / "trials" / "000" / c).to_pylist()
+            for c in ("a", "b")}
+    assert score_campaigns(rows, spec.terms)[0] == pytest.approx(t["objective"])
+    assert t["figures"]["a.distance_ratio_max"] == pytest.approx(
+        max(r["distance_ratio"] for r in rows["a"]))
+    assert set(t["counts"]) == {"a", "b"}

@@ -22,7 +22,10 @@ parameters:
   estimation.margin: [0.0, 0.05]
   estimation.prefill_rate: {range: [4000.0, 24000.0], log: true}
   estimation.dump_slip: [0.1, 0.3]
+  estimation.search_start: [0.01, 0.08]
   estimation.search_rate: {range: [0.5, 4.0], log: true}
+  estimation.track_rate: {range: [0.2, 3.0], log: true}
+  estimation.restart_factor: [0.3, 0.9]
   estimation.lift_start: [0.6, 1.0]
   estimation.lift_rise: {range: [200.0, 5000.0], log: true}
   estimation.lift_margin: [0.0, 0.08]
