@@ -1,5 +1,5 @@
-# The tune run the shipped abs values of prefill_rate, dump_slip, lift_start and lift_rise
-# come from (trial 0; docs/control.md, "Tuning on campaigns"):
+# A one-campaign tune of four abs estimation parameters on the suite alone (the form
+# `campaign:` + objective weights). The shipped abs comes from abs_suite_robustness.yaml.
 #   moto-brake tune src/moto_brake_campaign/config/tune/abs_suite.yaml --out DIR --workers 2
 # The suite's controller factor is replaced by each trial's file: 30 cases per trial.
 name: abs_suite

@@ -16,7 +16,7 @@ campaigns:
     # the abs.yaml it started from (17 of these 200 runs)
     allow: {lock_runs: 2, lift_runs: 17}
 controller: abs
-trials: 400                   # stopped at the time budget; the report lists those run
+trials: 180                   # the run abs.yaml comes from (trial 177; see its head)
 seed: 16
 parameters:
   estimation.margin: [0.0, 0.05]

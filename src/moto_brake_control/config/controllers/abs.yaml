@@ -1,12 +1,15 @@
-# abs controller: the switched S-SOSM (FS-SOSM gains of fs_sosm.yaml, front V doubled below
-# 18 m/s) with the
-# vehicle speed from the rule-based Kalman filter and the `auto` slip set-point (the
-# estimated friction peak minus a margin), moved online; the road is unknown to it.
+# abs controller: the switched S-SOSM (fs_sosm law, (17)) with the vehicle speed from the
+# rule-based Kalman filter and the `auto` slip set-point (the estimated friction peak minus
+# a margin), moved online; the road is unknown to it.
 # Method, sources and limits: docs/control.md, "Estimation and the auto set-point".
-# prefill_rate, dump_slip, lift_start, lift_rise: from `moto-brake tune` on the suite (abs
-# only), trial 0 of 6 (TPE, seed 2; ranges and command in docs/control.md, "Tuning on
-# campaigns"): the best trial by the tune's objective with no rear-lift run; the other
-# gains are the hand-set FS-SOSM ones.
+# The values marked "tuned" (front/rear V per band, front alpha* in bands 0-2, margin,
+# prefill_rate, dump_slip, search_start, search_rate, track_rate, restart_factor,
+# lift_start, lift_rise, lift_margin) are trial 177 of `moto-brake tune
+# src/moto_brake_campaign/config/tune/abs_suite_robustness.yaml` (multivariate TPE, seed
+# 16, 180 trials; each trial the suite and a 200-point subset of the robustness campaign;
+# docs/control.md, "Tuning on campaigns"): of the twelve best feasible trials by the tune's
+# objective, the best one with no pitch-over run on all 400 robustness points (trial 163,
+# the tune's best, has 2 there). The other parameters are the hand-set ones.
 /**:
   ros__parameters:
     controller: fs_sosm
@@ -31,22 +34,22 @@
     differentiator: {L: 200.0, g0: 0.0, g1: 0.0}
     estimation:
       setpoint_policy: auto
-      margin: 0.01
-      search_start: 0.02
-      search_rate: 1.5
+      margin: 0.007886704055621765   # tuned
+      search_start: 0.05476847590826046   # tuned
+      search_rate: 0.8559317205490949   # tuned
       confirm_slip: 0.01
       slip_cap: 0.45
-      track_rate: 0.5
-      restart_factor: 0.5
-      prefill_rate: 9223.868711419324   # tuned (see the file's head)
-      dump_slip: 0.18719898042840075   # tuned; deep-slip dump: slip beyond lambda* + dump_slip and growing: torque cut to 0.8 r Fz mu
+      track_rate: 0.22637409470260533   # tuned
+      restart_factor: 0.8016991465392007   # tuned
+      prefill_rate: 20596.444247510226   # tuned (see the file's head)
+      dump_slip: 0.14824447380886213   # tuned; deep-slip dump: slip beyond lambda* + dump_slip and growing: torque cut to 0.8 r Fz mu
       lift_guard: true
-      lift_margin: 0.03
+      lift_margin: 0.013288291646795156   # tuned
       lift_extra: 0.1
       lift_pitch: 0.12
       lift_gain: 20.0
-      lift_start: 0.7064815579569728   # tuned; the front cap starts at this x the nominal bike's lift-limit front torque
-      lift_rise: 886.1010094922658     # tuned; and rises at <= this N m/s while it binds
+      lift_start: 0.6386151219831797   # tuned; the front cap starts at this x the nominal bike's lift-limit front torque
+      lift_rise: 947.197315487532     # tuned; and rises at <= this N m/s while it binds
       accel_noise: 0.05
       wheel_noise: 0.05
       free_slip: 0.003
@@ -58,8 +61,8 @@
 /moto/slip_controller_front:
   ros__parameters:
     T_max: 2500.0
-    V: [6000.0, 3430.0, 2000.0, 1000.0]   # fs_sosm: 1000, 490 below 18 m/s (too slow to recover a wheel past the peak after a mu drop)
-    alpha_star: [0.3, 0.21, 0.2, 0.1]
+    V: [5619.804473441145, 1969.6640750854197, 1306.2192793155727, 1845.705928221822]   # tuned
+    alpha_star: [0.29749397950155826, 0.5196330156429547, 0.19822506903048503, 0.1]   # tuned
     G1: [0.01225, 0.0196, 0.0272222, 0.049]
     G2: [0.0196, 0.0272222, 0.049, 0.163333]
     F: [0.273665, 0.38009, 0.684163, 2.28054]
@@ -73,7 +76,7 @@
 /moto/slip_controller_rear:
   ros__parameters:
     T_max: 1200.0
-    V: [12000.0, 12000.0, 8400.0, 590.0]
+    V: [6007.319802480261, 12011.78551730332, 7570.608717858206, 678.7017905977493]   # tuned
     alpha_star: [0.45, 0.45, 0.28, 0.1]
     G1: [0.00934375, 0.01495, 0.0207639, 0.037375]
     G2: [0.01495, 0.0207639, 0.037375, 0.124583]
