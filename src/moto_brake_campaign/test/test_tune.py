@@ -153,9 +153,10 @@ def test_indexed_parameters_address_one_region(tmp_path):
         spec_with("  front.V[9]: [500.0, 5000.0]\n")
     with pytest.raises(ConfigError, match=r"dt\[0\]"):
         spec_with("  dt[0]: [0.001, 0.002]\n")
-    # a value the (17) check refuses is a refused trial file, not a silent one
+    # a value a field's rule refuses (V > 0) is a refused trial file, not a silent one
+    # (gains the design inequalities do not certify run: docs/control.md)
     with pytest.raises(ConfigError, match="parameters"):
-        controller_file(spec, {"front.V[1]": 1.0})
+        controller_file(spec, {"front.V[1]": -1.0})
 
 
 def test_campaign_and_campaigns_are_exclusive(tmp_path):

@@ -33,8 +33,10 @@ def _biased_ice(seed: int):
 # cut-out the recent mean is lower, and seed 2's no longer does; since the jump test no
 # longer declares false jumps on noisy ice, seed 1's does not either; with the set-point's
 # probe moving lambda* on ice and the search ended on the low-passed slip, seeds 3 and 4's
-# do not, 2, 5, 7 and 8's do; the shipped hand-back kept seeds 1-10 lock-free)
-@pytest.mark.parametrize("seed", [2, 5])
+# do not, 2, 5, 7 and 8's do; with the gains of the suite+robustness tune seeds 1, 2, 6-9,
+# 11 and 12's do, and 2 hands back at 3.8 m/s; the shipped hand-back kept seeds 1-12
+# lock-free)
+@pytest.mark.parametrize("seed", [1, 6])
 def test_ice_stop_with_a_low_speed_estimate_does_not_lock_at_the_hand_back(seed):
     scenario = _biased_ice(seed)
     abs_cfg = load_controller_config("abs")

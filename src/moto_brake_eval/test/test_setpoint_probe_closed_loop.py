@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from moto_brake_control.config import load_controller_config
+from moto_brake_control.estimation_config import EstimationConfig
 from moto_brake_eval.closed_loop import nominal_vehicle, run_offline
 from moto_brake_eval.metrics import evaluate
 from moto_brake_sim.scenario import load_scenario
@@ -53,6 +54,11 @@ def test_probe_takes_a_noisy_snow_stop_with_a_slow_actuator_to_the_peak(seed):
     vehicle = dataclasses.replace(nominal_vehicle(), actuator_bandwidth_hz=7.5,
                                   actuator_delay_s=0.003)
     cfg = load_controller_config("abs")
+    # the search's lower end at the estimator's default: the shipped (tuned) search_start
+    # is above snow's 97 % band edge and would floor lambda* there, hiding the fit's bias
+    # the probe is there to correct
+    cfg = cfg.replace(estimation=cfg.estimation.replace(
+        search_start=EstimationConfig().search_start))
     off = cfg.replace(estimation=cfg.estimation.replace(probe_slip=0.0))
     lo, hi = _band(0.97)
     ratio = {}
