@@ -46,10 +46,14 @@ def test_a_missing_block_is_one_line(tmp_path):
         readme_report.replace_block("no blocks here", "demo", "x")
 
 
-def _estimation_cells(rms: str, delay: str, missed: str) -> dict:
+def _estimation_cells(rms: str, delay: str, missed: str, alarms: str | None = None) -> dict:
     """The summary's estimator figures back from their cells: "0.51", "F 239, R 584",
-    "F 0/12, R 1/12" ("-": none)."""
+    "F 0/12, R 1/12", and where the table has it "F 0, R 2" ("-": none)."""
     out = {"speed_error_rms_max": None if rms == "-" else float(rms) / 100.0}
+    if alarms is not None:
+        counts = [None, None] if alarms == "-" else [int(a.split()[1]) for a in alarms.split(", ")]
+        for wheel, n in zip(("front", "rear"), counts):
+            out[f"jump_false_alarms_{wheel}"] = n
     if missed != "-":
         for wheel, d, m in zip(("front", "rear"), delay.split(", "), missed.split(", ")):
             ms = d.split()[1]
