@@ -58,7 +58,7 @@ def rider_for(external: float, scenario: float) -> float:
     for that sample (``rider_profile/<wheel>``; NaN: none). The person on the lever wins
     over a simulated one, as a person's set-point beats the scenario's; an external
     negative or non-finite demand hands back to the scenario's."""
-    return external if external == external else scenario
+    return scenario if math.isnan(external) else external
 
 
 def state_flags(law_flags: int, watchdog_flags: int, setpoint_refused: bool,
