@@ -41,6 +41,20 @@ the controller answered nothing more. So does the simulator's first set-point sp
 person's set-point answered the samples before it: that span still holds for the samples
 it covers after the last answered one.)
 
+The lockstep simulator's start handshake sends sample 0 again (its set-point and rider
+spans first, then its sensor messages) until every expected controller has answered it
+(docs/ros-interface.md, "The start of a lockstep run"): a reader matched on the writer's
+side but not yet on its own loses what was sent meanwhile, and so does an answer sent
+before the simulator's reader matched the controller's writer. So:
+
+- sample 0 again (its wheel speeds, equal to those it was answered with) once it is the
+  last answered sample is a repeat: :meth:`SampleAssembler.wheel` returns a
+  :class:`Repeat`, and the node sends the stored answer again without stepping the law;
+- a span from sample 0 equal to one the assembler holds is a copy: it changes nothing,
+  whenever it comes (a copy delayed behind later samples must not reset the law mid-run).
+  A new run whose first span is this run's again (a constant set-point) opens when the
+  sample topics go back to 0, and keeps that span.
+
 Hostile or broken input is counted in ``rejected`` and never stops the controller:
 - a sample index above :data:`MAX_SAMPLE` (no run has that many samples) is dropped;
 - a message more than :data:`RESYNC_GAP` samples behind the last answered one, on a topic
@@ -55,6 +69,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 # 2^53: sample indices above it are not even exact as floats (t = k dt); at 1 kHz it is
 # 285 000 years of samples
@@ -62,6 +77,18 @@ MAX_SAMPLE = 2**53
 # DDS keeps at most a few hundred samples of a topic for a slow reader (moto_brake_ros.qos:
 # KEEP_LAST 500): a message further behind than this is no late message of the same run
 RESYNC_GAP = 5000
+
+
+def _same(a: float, b: float) -> bool:
+    """Equal floats, NaN equal to NaN (a span of no rider; an invalid speed)."""
+    return a == b or (a != a and b != b)
+
+
+class Repeat(NamedTuple):
+    """Sample ``sample`` again, the one answered last, with the inputs it was answered
+    with: the node sends that answer again (module docstring)."""
+
+    sample: int
 
 
 def setpoint_valid(slip: float) -> bool:
@@ -117,6 +144,12 @@ class SampleAssembler:
         self._arrivals = 0
         # the highest index each topic delivered in this run ("wheel", "vehicle", ...)
         self._latest: dict[str, int] = {}
+        self.repeats = 0  # samples sent again and answered again (module docstring)
+        # the wheel message of the last answered sample (stamp, speed, valid, other, valid)
+        self._answered_wheel: tuple | None = None
+        # (topic, span) copies of spans from sample 0 received since the last answer: a
+        # new run opened by the sample topics keeps them
+        self._copies: list[tuple[str, tuple]] = []
 
     def _stepped_back(self, topic: str, sample: int) -> bool:
         """Record ``sample`` on ``topic``: True if the topic had delivered a later index."""
@@ -143,11 +176,26 @@ class SampleAssembler:
             self._spans = [span for span in self._spans if span[0] <= sample]
             self._rider_spans = [span for span in self._rider_spans if span[0] <= sample]
         else:
+            copies = self._copies
             self.reset()  # sample 0 again: a new run
+            for span_topic, span in copies:  # its first spans, come before its samples
+                self._spans_of(span_topic).append(span)
             if self.on_restart is not None:
                 self.on_restart()
         self._latest = {topic: sample}
         return True
+
+    def _spans_of(self, topic: str) -> list:
+        return self._spans if topic == "setpoint" else self._rider_spans
+
+    def _copy_held(self, topic: str, last: int, value: float) -> bool:
+        """A span from sample 0 to ``last`` of ``value`` on ``topic`` equals one held: a
+        copy (module docstring), kept in case a new run opens with it."""
+        for span in self._spans_of(topic):
+            if span[0] == 0 and span[1] == last and _same(span[2], value):
+                self._copies.append((topic, span))
+                return True
+        return False
 
     def _slot(self, sample: int, topic: str) -> list | None:
         if sample > MAX_SAMPLE:
@@ -166,6 +214,15 @@ class SampleAssembler:
 
     def wheel(self, sample: int, stamp_ns: int, speed: float, valid: bool,
               other_speed: float = math.nan, other_valid: bool = False):
+        """The sample's input when this completes it, a :class:`Repeat` when it is the
+        last answered sample again with the same wheel speeds, else None."""
+        if sample == self.last_answered and self._latest.get("wheel") == sample:
+            answered = self._answered_wheel
+            if answered is not None and answered[0] == stamp_ns and answered[2] == valid \
+                    and answered[4] == other_valid and _same(answered[1], speed) and \
+                    _same(answered[3], other_speed):
+                self.repeats += 1
+                return Repeat(sample)
         slot = self._slot(sample, "wheel")
         if slot is not None:
             slot[0], slot[1], slot[2] = stamp_ns, speed, valid
@@ -204,7 +261,7 @@ class SampleAssembler:
         if sample == 0 and not last_sample:
             self._standing = (self._arrivals, slip, valid)
             return self._complete_newest(0, None)
-        last = self._span_end("setpoint", sample, last_sample)
+        last = self._span_end("setpoint", sample, last_sample, slip)
         if last is None:
             return None  # covers only samples already answered
         if len(self._spans) >= self.MAX_SPANS:
@@ -212,17 +269,21 @@ class SampleAssembler:
         self._spans.append((sample, last, slip, self._arrivals, valid))
         return self._complete_newest(sample, last)
 
-    def _span_end(self, topic: str, sample: int, last_sample: int | None) -> int | None:
-        """The last sample of a span ``sample .. last_sample`` on ``topic`` (a set-point's
-        or a rider demand's), None when it covers only samples already answered; a span
-        from sample 0 may start a new run."""
+    def _span_end(self, topic: str, sample: int, last_sample: int | None,
+                  value: float) -> int | None:
+        """The last sample of a span ``sample .. last_sample`` of ``value`` on ``topic``
+        (a set-point's or a rider demand's), None when it covers only samples already
+        answered or is a copy of one held; a span from sample 0 may start a new run."""
         last = sample if last_sample is None or last_sample < sample else \
             min(last_sample, MAX_SAMPLE)
         if sample == 0 or last <= self.last_answered:
             # a span from sample 0 is the simulator's first of a run, whatever its last one
-            # was (a constant set-point: the same span again); the first span of this run
-            # to arrive is a late one, and still holds for the samples after the answered
+            # was, unless it is a copy of one held (module docstring); the first span of
+            # this run to arrive is a late one, and still holds for the samples after the
+            # answered
             opens_run = sample == 0 and topic in self._latest
+            if opens_run and self._copy_held(topic, last, value):
+                return None
             if not self._restart_if_new_run(sample, topic, opens_run=opens_run) and \
                     last <= self.last_answered:
                 return None
@@ -239,7 +300,7 @@ class SampleAssembler:
         self.latest_rider = torque
         if not self.sync_rider:
             return None
-        last = self._span_end("rider", sample, last_sample)
+        last = self._span_end("rider", sample, last_sample, torque)
         if last is None:
             return None
         if len(self._rider_spans) >= self.MAX_SPANS:
@@ -295,6 +356,8 @@ class SampleAssembler:
         for k in [k for k in self._pending if k <= sample]:
             del self._pending[k]
         self.last_answered = sample
+        self._answered_wheel = (slot[0], slot[1], slot[2], slot[5], slot[6])
+        self._copies.clear()
         if slot[3] is None:   # not waited for (speed_source estimated)
             vehicle, vehicle_valid = math.nan, False
             valid = slot[2]
@@ -312,3 +375,5 @@ class SampleAssembler:
         self._spans.clear()
         self._rider_spans.clear()
         self._latest.clear()
+        self._answered_wheel = None
+        self._copies = []

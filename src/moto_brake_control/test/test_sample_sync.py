@@ -1,7 +1,7 @@
 """Pairing by sample index: a controller answers sample k only with k's own inputs."""
 import pytest
 
-from moto_brake_control.sample_sync import SampleAssembler
+from moto_brake_control.sample_sync import Repeat, SampleAssembler
 
 
 def test_inputs_pair_by_sample_in_any_arrival_order():
@@ -24,7 +24,9 @@ def test_never_answers_out_of_order_and_drops_stale_partials():
     ready = sync.wheel(6, 0, 2.0, True) or sync.vehicle(6, 3.0, True)
     assert ready.sample == 6 and ready.slip_setpoint == 0.07
     assert sync.vehicle(5, 3.0, True) is None  # late partner of a skipped sample
-    assert sync.wheel(6, 0, 2.0, True) is None  # duplicate of an answered sample
+    # the answered sample again: its answer again, the law does not step
+    assert sync.wheel(6, 0, 2.0, True) == Repeat(6)
+    assert sync.wheel(6, 0, 2.5, True) is None  # other speeds under its index: late
 
 
 def test_latest_setpoint_is_used_without_sync():
@@ -44,7 +46,8 @@ def test_pending_samples_are_bounded():
 @pytest.mark.parametrize("constant", [False, True])
 def test_sample_zero_after_a_run_starts_a_new_run(constant):
     """``constant``: one span for the whole run, so the reset simulator's first span is the
-    last run's again, and comes first."""
+    last run's again, and comes first: a copy of the span held, and the new run opens when
+    the samples go back to 0, with that span."""
     restarts = []
     sync = SampleAssembler(sync_setpoint=True, on_restart=lambda: restarts.append(1))
     if constant:
@@ -55,8 +58,10 @@ def test_sample_zero_after_a_run_starts_a_new_run(constant):
         sync.vehicle(k, 20.0, True)
         assert sync.wheel(k, 0, 60.0, True).sample == k
     # the simulator was reset: sample 0 again, its set-point span first
-    assert sync.setpoint(0, 0.05, last_sample=10) is None and restarts == [1]
+    assert sync.setpoint(0, 0.05, last_sample=10) is None
+    assert restarts == ([] if constant else [1])
     sync.vehicle(0, 30.0, True)
+    assert restarts == [1]
     ready = sync.wheel(0, 0, 90.0, True)
     assert ready.sample == 0 and ready.slip_setpoint == 0.05 and restarts == [1]
 
@@ -183,6 +188,60 @@ def test_the_simulator_s_first_span_late_behind_a_person_s_setpoint_is_not_a_new
     assert restarts == [] and sync.last_answered == 49
     sync.vehicle(50, 20.0, True)
     assert sync.wheel(50, 0, 60.0, True).slip_setpoint == 0.05   # newer than the person's
-    # the simulator reset: its next span from sample 0 does open a new run
+    # the simulator reset: its next span from sample 0 is the one held, a copy until
+    # the samples go back to 0; the new run then opens, with that span
     sync.setpoint(0, 0.05, last_sample=1000)
+    assert restarts == []
+    sync.vehicle(0, 20.0, True)
+    assert restarts == [1]
+    assert sync.wheel(0, 0, 60.0, True).slip_setpoint == 0.05
+
+
+def test_the_start_handshake_s_copies_of_sample_0_never_step_the_law_twice():
+    """The lockstep simulator sends sample 0 again until every controller has answered it:
+    the answered sample's wheel speeds again are a repeat (the stored answer goes out
+    again), its spans again are copies that change nothing."""
+    restarts = []
+    sync = SampleAssembler(sync_setpoint=True, on_restart=lambda: restarts.append(1),
+                           sync_rider=True)
+    sync.setpoint(0, 0.1, last_sample=3000)
+    sync.rider(0, float("nan"), last_sample=3000)   # no rider: a NaN span
+    sync.vehicle(0, 27.0, True)
+    ready = sync.wheel(0, 0, 90.0, True, 89.0, True)
+    assert ready.sample == 0 and ready.slip_setpoint == 0.1
+    for _ in range(3):  # sample 0 again, as the simulator sends it
+        assert sync.setpoint(0, 0.1, last_sample=3000) is None
+        assert sync.rider(0, float("nan"), last_sample=3000) is None
+        assert sync.vehicle(0, 27.0, True) is None
+        assert sync.wheel(0, 0, 90.0, True, 89.0, True) == Repeat(0)
+    assert restarts == [] and sync.repeats == 3
+    sync.vehicle(1, 26.9, True)
+    assert sync.wheel(1, 1_000_000, 89.0, True, 88.0, True).sample == 1
+
+
+def test_sample_0_sent_again_completes_what_its_first_sending_lost():
+    """A reader that matched the simulator's writer late lost the first sending of sample 0
+    (here its set-point and vehicle speed): the sample goes out again and completes."""
+    sync = SampleAssembler(sync_setpoint=True)
+    assert sync.wheel(0, 0, 90.0, True) is None     # the wheel speeds alone came through
+    assert sync.setpoint(0, 0.1, last_sample=3000) is None
+    assert sync.vehicle(0, 27.0, True).sample == 0
+    assert sync.wheel(0, 0, 90.0, True) == Repeat(0)
+
+
+def test_a_copy_of_the_first_span_behind_later_samples_is_not_a_new_run():
+    """DDS does not order topics: a copy of sample 0's span sent by the start handshake
+    can come in after the samples that followed; the law goes on."""
+    restarts = []
+    sync = SampleAssembler(sync_setpoint=True, on_restart=lambda: restarts.append(1))
+    sync.setpoint(0, 0.1, last_sample=3000)
+    for k in range(5):
+        sync.vehicle(k, 27.0, True)
+        assert sync.wheel(k, k, 90.0, True).sample == k
+    assert sync.setpoint(0, 0.1, last_sample=3000) is None
+    assert restarts == [] and sync.last_answered == 4
+    sync.vehicle(5, 27.0, True)
+    assert sync.wheel(5, 5, 90.0, True).slip_setpoint == 0.1
+    # a different span from sample 0 is a new run at once
+    sync.setpoint(0, 0.2, last_sample=3000)
     assert restarts == [1]

@@ -11,7 +11,9 @@ All five are taken or published as raw CDR (:mod:`moto_brake_ros.wire`).
 
 A command answers sample ``k`` once wheel speed, vehicle speed (and, with
 ``sync_setpoint``, the set-point) of sample ``k`` are in (:mod:`..sample_sync`), so a
-lockstep run is bit-identical to the offline loop. The law itself is
+lockstep run is bit-identical to the offline loop. The last answered sample sent again
+(the lockstep simulator's start handshake: its reader may have missed the answer) gets
+the same command again, and the law does not step. The law itself is
 :class:`moto_brake_control.controller.SlipController`; this node only adapts messages and
 parameters to it.
 
@@ -83,7 +85,7 @@ from moto_brake_control.node_estimation import (ESTIMATE_FIELDS, SPEED_SOURCES,
                                                  estimation_parameter_specs, no_estimate,
                                                  runs_estimation, vehicle_from_parameters)
 from moto_brake_control.input_check import SetpointGate, rider_demand, rider_for, state_flags
-from moto_brake_control.sample_sync import SampleAssembler
+from moto_brake_control.sample_sync import Repeat, SampleAssembler
 from moto_brake_control.replay import config_document
 from moto_brake_control.watchdog import SampleWatchdog
 from moto_brake_ros import imu, scheduling
@@ -260,6 +262,7 @@ class SlipControllerNode(Node):
         self.create_subscription(SimulatorStatus, "status", self._on_status, status_qos(),
                                  raw=True)
         self._last_input: Any = None
+        self._answer: tuple | None = None  # the command of the last answered sample
         self._last_mode = MODE_IDLE
         self._estimate = no_estimate(self.speed_source)
         self._samples = 0  # complete samples answered; the watchdog dates them
@@ -334,13 +337,18 @@ class SlipControllerNode(Node):
     def _on_input(self, ready) -> None:
         if ready is None:
             return
+        if ready.__class__ is Repeat:
+            # answered already: the same command again (the simulator has not had it)
+            if self._answer is not None and self._answer[3] == ready.sample:
+                self.cmd_pub.publish_values(self._answer)
+            return
         self._last_input = ready
         self._samples += 1
         if self.estimation is None:
             out = self.core.step(ready.wheel_speed, ready.vehicle_speed, ready.slip_setpoint,
                                  ready.valid, rider_for(self.rider, ready.rider))
             self._last_mode = out.mode
-            self._publish(ready.sample, ready.stamp_ns, out, 0)
+            self._answer = self._publish(ready.sample, ready.stamp_ns, out, 0)
             return
         est = self.estimation.step(self.core, ready.wheel_speed, ready.wheel_valid,
                                    ready.other_wheel_speed, ready.other_valid, ready.imu,
@@ -350,7 +358,7 @@ class SlipControllerNode(Node):
         ready.vehicle_speed, ready.slip_setpoint = est.vehicle_speed, est.wheel.setpoint
         self._estimate = estimate_fields(self.speed_source, est)
         self._last_mode = est.output.mode
-        self._publish(ready.sample, ready.stamp_ns, est.output, 0)
+        self._answer = self._publish(ready.sample, ready.stamp_ns, est.output, 0)
 
     def _on_rider(self, msg) -> None:
         self.rider = rider_demand(msg.data)
@@ -368,6 +376,7 @@ class SlipControllerNode(Node):
         # The simulator restarted at sample 0: a new run, the controller starts afresh.
         self.get_logger().info("sample index went back to 0: new run, controller reset")
         self.core.reset()
+        self._answer = None
         if self.estimation is not None:
             self.estimation.reset()
             self._estimate = no_estimate(self.speed_source)
@@ -411,10 +420,12 @@ class SlipControllerNode(Node):
         if out.torque == 0.0:
             self._last_input = None  # ramped down: silent until the next sample
 
-    def _publish(self, sample: int, stamp_ns: int, out, extra_flags: int) -> None:
+    def _publish(self, sample: int, stamp_ns: int, out, extra_flags: int) -> tuple:
+        """Publish the command and the state of ``sample``; returns the command's tuple."""
         sec, nanosec = divmod(stamp_ns, 1_000_000_000)
-        self.cmd_pub.publish_values((sec, nanosec, self.frame_id, sample, self.wheel_code, out.torque,
-                                     out.mode))  # COMMAND_FIELDS
+        command = (sec, nanosec, self.frame_id, sample, self.wheel_code, out.torque,
+                   out.mode)  # COMMAND_FIELDS
+        self.cmd_pub.publish_values(command)
         rejected = self._reject.count + self.sync.rejected
         flags = state_flags(out.fault_flags, extra_flags, self.setpoints.flagged,
                             rejected != self._rejected_published)
@@ -424,6 +435,7 @@ class SlipControllerNode(Node):
             out.mode, out.region, out.slip, out.setpoint, out.s, out.s_dot_hat, out.z_max,
             out.alpha, out.V, out.torque_rate, out.torque, self._last_input.vehicle_speed,
             flags, out.region_switches, *self._estimate, rejected))
+        return command
 
 
 def create_node(wheel: str | None = None, intra: IntraProcess | None = None,
