@@ -6,6 +6,19 @@
 - :class:`RealtimePacing`: sample k+1 is due at ``origin + (k+1) dt`` of the wall clock;
   the model then advances one control period with the latest command of each wheel.
 
+The start of a lockstep run is a handshake (:class:`StartHandshake`): sample 0 goes out
+again every :data:`START_RESEND_PERIOD` until every expected controller has answered it,
+and an ``answer_timeout`` without an answer to it counts a miss and sends it again instead
+of passing it over. DDS matches the two directions of a pair on their own: the simulator's
+writer can have matched a controller's reader (the start waits for that) while the reader
+has not matched the writer yet, and a VOLATILE reader never gets what was sent before its
+match; an answer is likewise lost until the controller's writer and the simulator's reader
+have matched each other. An answer to sample 0 shows every direction of the per-sample
+topics matched, and the model has not moved: the run then goes on from sample 0, as the
+offline loop does (a controller answers the repeat of its last answered sample with the
+same command, without stepping: :mod:`moto_brake_control.sample_sync`). A controller that
+never answers still fails the run after ``max_misses`` misses.
+
 A realtime tick that comes more than a period late (the simulator's own process did not
 run: descheduled, stalled) advances the model by **one** period and moves the schedule
 on by the periods it lost (``slipped``). The plant must not run ahead through samples
@@ -68,6 +81,35 @@ class RealtimePacing:
 
 
 FALLBACK = 0.0  # N m: the actuator's fallback, release (no rider demand in the scenarios)
+# wall seconds between the sends of sample 0 while an expected controller has not answered
+# it (lockstep): short against answer_timeout, long against an answer (milliseconds)
+START_RESEND_PERIOD = 0.1
+
+
+@dataclass
+class StartHandshake:
+    """Lockstep: when sample 0 goes out again (module docstring)."""
+
+    period: float = START_RESEND_PERIOD
+    sent_at: float = 0.0
+    resends: int = 0  # times sample 0 went out again in this run
+
+    def sent(self, now: float) -> None:
+        """Sample 0 went out at wall time ``now``."""
+        self.sent_at = now
+
+    def due(self, now: float) -> bool:
+        """True when sample 0, still unanswered at ``now``, is to go out again (then
+        counted as sent again)."""
+        if now - self.sent_at < self.period:
+            return False
+        self.again(now)
+        return True
+
+    def again(self, now: float) -> None:
+        """Sample 0 goes out again at ``now``."""
+        self.sent_at = now
+        self.resends += 1
 
 
 @dataclass

@@ -1,7 +1,7 @@
 """The two pacing protocols of the simulator, without ROS."""
 import pytest
 
-from moto_brake_sim.pacing import LockstepPacing, RealtimePacing, unanswered
+from moto_brake_sim.pacing import LockstepPacing, RealtimePacing, StartHandshake, unanswered
 
 
 def test_realtime_ticks_on_schedule_advance_one_period_each():
@@ -165,3 +165,13 @@ def test_the_run_ends_once_every_observer_has_its_last_sample():
     assert pacing.caught_up(3605, 1.5) == (True, [])
     pacing.report("/moto/stuck", 10, 0.0)
     assert pacing.caught_up(3605, 6.0) == (True, ["/moto/stuck"])
+
+
+def test_the_start_handshake_sends_sample_0_again_each_period_until_answered():
+    opening = StartHandshake(period=0.1)
+    opening.sent(5.0)
+    assert not opening.due(5.05) and opening.resends == 0
+    assert opening.due(5.12) and opening.resends == 1
+    assert not opening.due(5.2)    # the period counts from the last sending
+    opening.again(5.21)            # a miss sends it at once
+    assert not opening.due(5.3) and opening.due(5.32) and opening.resends == 3

@@ -47,6 +47,50 @@ def test_an_in_process_simulator_against_controller_processes(brake_harness):
     assert result.metrics["rmse_rear"] == figures["rmse_rear"]
 
 
+def _controllers_that_lose_the_first_sample_0(context, lost):
+    """The in-process controllers, each losing the first sending of sample 0 as a match DDS
+    completed on one side only loses it: the front its wheel speeds (its reader matched
+    the simulator's writer late), the rear its answer (the simulator's reader matched
+    late). ``lost`` gets what was dropped."""
+    front, rear = _controllers_in_process(context)
+    take = front.sync.wheel
+
+    def wheel(sample, *values):
+        if sample == 0 and "front input" not in lost:
+            lost.append("front input")
+            return None
+        return take(sample, *values)
+
+    send = rear.cmd_pub.publish_values
+
+    def command(values):
+        if values[3] == 0 and "rear answer" not in lost:  # COMMAND_FIELDS: sample
+            lost.append("rear answer")
+            return
+        send(values)
+
+    front.sync.wheel, rear.cmd_pub.publish_values = wheel, command
+    return [front, rear]
+
+
+def test_the_start_handshake_makes_up_for_a_lost_sample_0_in_either_direction(
+        brake_harness):
+    """Sample 0 goes out again until both controllers have answered it (the rear answers
+    the repeat with its stored command), and the model waits: the record is still the
+    offline run's, row for row."""
+    from moto_brake_eval.closed_loop import run_offline
+
+    lost: list = []
+    result = brake_harness.run(
+        "reference_steps", [lambda context: _controllers_that_lose_the_first_sample_0(
+            context, lost)], simulator="in_process")
+    assert sorted(lost) == ["front input", "rear answer"]
+    offline = run_offline("reference_steps", "fs_sosm")
+    assert list(result.record.k) == list(offline.k)
+    for name in ("v", "slip_f", "slip_r", "torque_cmd_f", "torque_cmd_r", "mode_f", "mode_r"):
+        assert list(getattr(result.record, name)) == list(getattr(offline, name)), name
+
+
 def test_a_controller_that_dies_is_named_with_its_output(brake_harness):
     dead = executable("moto_brake_control", "slip_controller", "--ros-args",
                       "-p", "wheel:=front", "-p", "wheel_radius:=-1.0")

@@ -55,12 +55,18 @@ class RiderPublication:
         for i, pub in enumerate(self.pubs):
             self.spans.matched(i, pub.matches)
 
-    def publish(self, sample, at) -> None:
+    def publish(self, sample, at) -> list:
         """Send the spans due with ``sample`` (a SensorSample), stamped ``at``, before the
-        sample's own messages go out."""
+        sample's own messages go out; returns them."""
         if not self.active:
-            return
-        for span in self.spans.due(sample.k, (sample.rider_f, sample.rider_r)):
+            return []
+        spans = self.spans.due(sample.k, (sample.rider_f, sample.rider_r))
+        self.send(spans, at)
+        return spans
+
+    def send(self, spans, at) -> None:
+        """Send ``spans`` (RiderSpan), stamped ``at`` (again: the start handshake)."""
+        for span in spans:
             msg = self._msgs[span.wheel]
             msg.header.stamp = at
             msg.sample, msg.last_sample, msg.torque = span.sample, span.last_sample, span.torque

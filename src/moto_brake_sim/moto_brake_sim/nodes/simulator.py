@@ -20,6 +20,10 @@ Modes
   (:mod:`moto_brake_eval.closed_loop`). A controller that does not answer within
   ``answer_timeout`` wall seconds: its last command is held, the miss is counted and
   reported, and after ``max_misses`` misses in a row the run fails with a clear error.
+  The start is a handshake (:class:`moto_brake_sim.pacing.StartHandshake`): sample 0
+  goes out again until every expected controller has answered it (a reader or an answer
+  lost to a match that DDS completed on one side only), and is never passed over: a
+  miss of it sends it again.
   Observers that report their progress hold the run when more than ``observer_lead``
   samples behind, so a loaded recorder slows the run instead of losing messages
   (:class:`moto_brake_sim.pacing.ObserverPacing`).
@@ -71,8 +75,8 @@ from moto_brake_sim.nodes.messages import (VEHICLE_SPEED_FIELDS, WHEEL_SPEEDS_FI
                                            vehicle_speed_values, wheel_speeds_values)
 from moto_brake_sim.nodes.rider import RiderPublication
 from moto_brake_sim.pacing import (CommandTimeout, LockstepPacing, ObserverPacing,
-                                   RealtimePacing, applied_torques, command_refusal,
-                                   unanswered)
+                                   RealtimePacing, StartHandshake, applied_torques,
+                                   command_refusal, unanswered)
 from moto_brake_sim.run_state import Ending, GraphCounts, GraphNeeds, RunState
 from moto_brake_sim.setpoint_spans import SetpointSpans
 from moto_brake_sim.timing import RecentValues, SendTimes
@@ -233,6 +237,8 @@ class SimulatorNode(Node):
         self.answers = LockstepPacing((self._expected[0], self._expected[1]), self.answer_timeout,
                                       self.max_misses)
         self.schedule = RealtimePacing(self.dt)
+        self.opening = StartHandshake()
+        self._opening_spans: tuple[list, list] = ([], [])  # what sample 0 went out with
         self.observers = ObserverPacing(self.observer_lead, self.observer_timeout)
         self._held = False  # lockstep: the next sample waits for an observer
         self.actuator = CommandTimeout(self.dt, self.command_timeout)
@@ -299,26 +305,25 @@ class SimulatorNode(Node):
         sample = self.sim.sample()
         k = sample.k
         sample_stamp = stamp(sample.t)
-        truth, setpoints, clock = self._msgs
-        if self.publish_setpoints:
-            # a set-point only where it changes, naming the samples it holds for: two
-            # messages per sample fewer, and the controllers still pair by sample index
-            for span in self.spans.due(k, (sample.setpoint_f, sample.setpoint_r)):
-                fill_setpoint(setpoints[span.wheel], span, sample_stamp)
-                self.setpoint_pubs[span.wheel].publish(setpoints[span.wheel])
-        self.rider.publish(sample, sample_stamp)
-        sec, nanosec = sample_stamp.sec, sample_stamp.nanosec
-        self.speed_pub.publish_values(vehicle_speed_values(sec, nanosec, sample))
-        self.imu_pub.publish_values(imu.imu_values(sec, nanosec, sample.ax, sample.az,
-                                                   sample.pitch_rate, sample.valid_imu,
-                                                   self._imu_variance))
-        wheel_speeds = wheel_speeds_values(sec, nanosec, sample)
+        truth, clock = self._msgs[0], self._msgs[2]
+        # a set-point only where it changes, naming the samples it holds for: two
+        # messages per sample fewer, and the controllers still pair by sample index
+        spans = self.spans.due(k, (sample.setpoint_f, sample.setpoint_r)) \
+            if self.publish_setpoints else []
+        self._send_setpoints(spans, sample_stamp)
+        riders = self.rider.publish(sample, sample_stamp)
+        if k == 0:
+            self._opening_spans = (spans, riders)
+        self._send_measurements(sample, sample_stamp)
+        wheel_speeds = wheel_speeds_values(sample_stamp.sec, sample_stamp.nanosec, sample)
         self.answers.published()
         now = time.monotonic()
         self._published_at = now
         if self.mode == "realtime":
             # realtime commands answer older samples too: keep when each went out
             self._sent_at.sent(k, now)
+        elif k == 0:
+            self.opening.sent(now)
         # the wheel speeds complete a controller's input
         self.wheel_pub.publish_values(wheel_speeds)
         # Nobody waits for these: they go out after the sample, off the loop's critical
@@ -331,6 +336,37 @@ class SimulatorNode(Node):
                 self.clock_pub.get_subscription_count():
             clock.clock = sample_stamp
             self.clock_pub.publish(clock)
+
+    def _send_setpoints(self, spans: list, at) -> None:
+        setpoints = self._msgs[1]
+        for span in spans:
+            fill_setpoint(setpoints[span.wheel], span, at)
+            self.setpoint_pubs[span.wheel].publish(setpoints[span.wheel])
+
+    def _send_measurements(self, sample, at) -> None:
+        """The vehicle speed and the IMU of ``sample`` (the wheel speeds go out last)."""
+        sec, nanosec = at.sec, at.nanosec
+        self.speed_pub.publish_values(vehicle_speed_values(sec, nanosec, sample))
+        self.imu_pub.publish_values(imu.imu_values(sec, nanosec, sample.ax, sample.az,
+                                                   sample.pitch_rate, sample.valid_imu,
+                                                   self._imu_variance))
+
+    def _send_opening_again(self) -> None:
+        """The start handshake (lockstep, :mod:`moto_brake_sim.pacing`): sample 0 again,
+        the spans it went out with to the wheels that have not answered it, then its sensor
+        messages. The ground truth and /clock are not sent again (observers have them)."""
+        sample = self.sim.sample()
+        at = stamp(sample.t)
+        if self.opening.resends == 1:
+            self.get_logger().info(
+                "sample 0 sent again: an expected controller has not answered it yet (DDS "
+                "may have matched a topic on the simulator's side only)")
+        silent = [not answered for answered in self.answers.answered]
+        setpoints, riders = self._opening_spans
+        self._send_setpoints([span for span in setpoints if silent[span.wheel]], at)
+        self.rider.send([span for span in riders if silent[span.wheel]], at)
+        self._send_measurements(sample, at)
+        self.wheel_pub.publish_values(wheel_speeds_values(at.sec, at.nanosec, sample))
 
     def _torques(self) -> tuple[float, float]:
         return applied_torques((self._expected[0], self._expected[1]), self.commands,
@@ -409,18 +445,30 @@ class SimulatorNode(Node):
                 if self._held:
                     return
             return
-        if not self.answers.timed_out(time.monotonic() - self._published_at):
+        now = time.monotonic()
+        opening = self.sim.k == 0
+        if not self.answers.timed_out(now - self._published_at):
+            if opening and self.opening.due(now):
+                self._send_opening_again()
             return
         silent, failed = self.answers.count_misses()
         for i in silent:
             self.get_logger().warning(
                 f"{WHEELS[i]} controller did not answer sample {self.sim.k} within "
-                f"{self.answer_timeout:g} s: holding {self.commands[i]:.1f} N m "
-                f"({self.answers.misses[i]} misses)")
+                f"{self.answer_timeout:g} s: " + ("sending it again" if opening else
+                                                 f"holding {self.commands[i]:.1f} N m")
+                + f" ({self.answers.misses[i]} misses)")
         if failed is not None:
             self._finish(True, f"{WHEELS[failed]} controller missed "
                          f"{self.answers.misses_in_row[failed]} samples in a row "
                          f"(max_misses = {self.max_misses})")
+            return
+        if opening:
+            # sample 0 is never passed over (the start handshake): the next miss is
+            # counted from now
+            self._published_at = now
+            self.opening.again(now)
+            self._send_opening_again()
             return
         if self._advance():
             self._next_sample()
