@@ -209,7 +209,25 @@ class _Observer:
         self.truth = _Taken(VehicleState)
         self.commands = {w: _Taken(BrakeTorqueCommand) for w in wheels}
         self.states = {w: _Taken(SlipControllerState) for w in wheels}
-        ns, sub = namespace, self.node.create_subscription
+        # subscription -> [writers its reader has matched] (its matched events): the graph
+        # shows a writer before the reader's side of the pair may have matched it, and a
+        # VOLATILE reader gets nothing sent before that
+        self._writers: dict[Any, list[int]] = {}
+        ns = namespace
+
+        def sub(msg_type, topic, callback, qos, raw=False):
+            from rclpy.event_handler import SubscriptionEventCallbacks
+
+            writers = [0]
+
+            def matched(status):
+                writers[0] = status.current_count
+
+            made = self.node.create_subscription(
+                msg_type, topic, callback, qos, raw=raw,
+                event_callbacks=SubscriptionEventCallbacks(matched=matched))
+            self._writers[made] = writers
+            return made
         self.truth_sub = sub(VehicleState, f"{ns}/vehicle_state", self.truth.raw.append,
                              observer_qos(), raw=True)
         # VOLATILE: it matches any controller's writer (a person's may be VOLATILE)
@@ -226,8 +244,10 @@ class _Observer:
         self._done = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
 
     def matched(self) -> bool:
+        """The simulator's writers and each wheel's command writer are matched on this
+        node's side (the simulator waits for its own side before it starts)."""
         subs = (self.truth_sub, self.status_sub, self.clock_sub, *self.command_subs)
-        return all(s.get_publisher_count() > 0 for s in subs)
+        return all(self._writers[s][0] > 0 for s in subs)
 
     def finished(self) -> bool:
         return bool(self.status) and self.status[-1].state in self._done
