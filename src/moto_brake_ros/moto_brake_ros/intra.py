@@ -202,17 +202,27 @@ def make_publisher(node, intra: IntraProcess | None, msg_type, topic: str, qos, 
 
 
 def make_subscription(node, intra: IntraProcess | None, msg_type, topic: str, callback, qos,
-                      codec=None, on_reject: Callable[[str], None] | None = None):
+                      codec=None, on_reject: Callable[[str], None] | None = None,
+                      on_matched: Callable[[int], None] | None = None):
     """``callback(msg)``; with a :class:`..wire.FlatCodec`, ``callback(values)`` with the flat
     tuple of the message's fields, taken raw from DDS (or read off a local message).
 
     A raw message that does not decode (:class:`..wire.DecodeError`) is dropped and
-    ``on_reject(reason)`` called: the node counts and flags it, it never raises."""
-    if codec is not None:
-        if intra is None:
-            return node.create_subscription(
-                msg_type, topic, _decoding(codec.decode, callback, on_reject), qos, raw=True)
+    ``on_reject(reason)`` called: the node counts and flags it, it never raises.
+    ``on_matched(total)``: the DDS reader matched a writer (``total``: writers it ever
+    matched; local delivery has no matching to report)."""
+    if intra is not None:
         return intra.subscription(node, msg_type, topic, callback, qos, codec)
-    if intra is None:
-        return node.create_subscription(msg_type, topic, callback, qos)
-    return intra.subscription(node, msg_type, topic, callback, qos)
+    events = None
+    if on_matched is not None:
+        from rclpy.event_handler import SubscriptionEventCallbacks
+
+        def matched(status: Any) -> None:
+            on_matched(status.total_count)
+
+        events = SubscriptionEventCallbacks(matched=matched)
+    if codec is not None:
+        return node.create_subscription(
+            msg_type, topic, _decoding(codec.decode, callback, on_reject), qos, raw=True,
+            event_callbacks=events)
+    return node.create_subscription(msg_type, topic, callback, qos, event_callbacks=events)

@@ -6,10 +6,13 @@
 - :class:`RealtimePacing`: sample k+1 is due at ``origin + (k+1) dt`` of the wall clock;
   the model then advances one control period with the latest command of each wheel.
 
-The start of a lockstep run is a handshake (:class:`StartHandshake`): sample 0 goes out
-again every :data:`START_RESEND_PERIOD` until every expected controller has answered it,
-and an ``answer_timeout`` without an answer to it counts a miss and sends it again instead
-of passing it over. DDS matches the two directions of a pair on their own: the simulator's
+The start of a lockstep run is a handshake (:class:`StartHandshake`): sample 0 is never
+passed over. Once a reader or writer of the sample's topics has matched since sample 0
+went out (on the simulator's side: a match re-made after sample 0 was sent has lost it),
+or an ``answer_timeout`` went by without every answer (a miss is counted), sample 0 goes
+out again, and every :data:`START_RESEND_PERIOD` after, until every expected controller
+has answered it. A start without either sends it once: a sensor topic carries one
+message per sample. DDS matches the two directions of a pair on their own: the simulator's
 writer can have matched a controller's reader (the start waits for that) while the reader
 has not matched the writer yet, and a VOLATILE reader never gets what was sent before its
 match; an answer is likewise lost until the controller's writer and the simulator's reader
@@ -81,33 +84,40 @@ class RealtimePacing:
 
 
 FALLBACK = 0.0  # N m: the actuator's fallback, release (no rider demand in the scenarios)
-# wall seconds between the sends of sample 0 while an expected controller has not answered
-# it (lockstep): short against answer_timeout, long against an answer (milliseconds)
+# wall seconds between the sends of sample 0 once it goes out again (lockstep): short
+# against answer_timeout
 START_RESEND_PERIOD = 0.1
 
 
 @dataclass
 class StartHandshake:
-    """Lockstep: when sample 0 goes out again (module docstring)."""
+    """Lockstep: when sample 0 goes out again (module docstring). ``matches``: the
+    matches ever made by the simulator's writers of the sample's topics and its readers of
+    the commands, as the node counts them."""
 
     period: float = START_RESEND_PERIOD
+    matches: int = 0
+    armed: bool = False  # sample 0 goes out again every period
     sent_at: float = 0.0
     resends: int = 0  # times sample 0 went out again in this run
 
-    def sent(self, now: float) -> None:
-        """Sample 0 went out at wall time ``now``."""
-        self.sent_at = now
+    def sent(self, now: float, matches: int) -> None:
+        """Sample 0 went out at wall time ``now``, with ``matches`` made so far."""
+        self.sent_at, self.matches, self.armed = now, matches, False
 
-    def due(self, now: float) -> bool:
+    def due(self, now: float, matches: int) -> bool:
         """True when sample 0, still unanswered at ``now``, is to go out again (then
-        counted as sent again)."""
-        if now - self.sent_at < self.period:
+        counted as sent again): at once when ``matches`` grew, then every period."""
+        if matches != self.matches:
+            self.matches = matches
+        elif not self.armed or now - self.sent_at < self.period:
             return False
         self.again(now)
         return True
 
     def again(self, now: float) -> None:
-        """Sample 0 goes out again at ``now``."""
+        """Sample 0 goes out again at ``now`` (and every period after)."""
+        self.armed = True
         self.sent_at = now
         self.resends += 1
 

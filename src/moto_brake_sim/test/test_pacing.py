@@ -167,11 +167,15 @@ def test_the_run_ends_once_every_observer_has_its_last_sample():
     assert pacing.caught_up(3605, 6.0) == (True, ["/moto/stuck"])
 
 
-def test_the_start_handshake_sends_sample_0_again_each_period_until_answered():
+def test_the_start_handshake_sends_sample_0_again_after_a_new_match_or_a_miss():
     opening = StartHandshake(period=0.1)
-    opening.sent(5.0)
-    assert not opening.due(5.05) and opening.resends == 0
-    assert opening.due(5.12) and opening.resends == 1
-    assert not opening.due(5.2)    # the period counts from the last sending
-    opening.again(5.21)            # a miss sends it at once
-    assert not opening.due(5.3) and opening.due(5.32) and opening.resends == 3
+    opening.sent(5.0, matches=12)
+    assert not opening.due(5.5, matches=12) and opening.resends == 0  # sent once
+    assert opening.due(5.6, matches=14) and opening.resends == 1  # a match re-made: at once
+    assert not opening.due(5.65, matches=14)
+    assert opening.due(5.72, matches=14) and opening.resends == 2  # then every period
+    again = StartHandshake(period=0.1)
+    again.sent(5.0, matches=12)
+    again.again(7.0)               # a miss (answer_timeout) sends it at once ...
+    assert not again.due(7.05, matches=12) and again.due(7.12, matches=12)  # ... then every period
+    assert again.resends == 2

@@ -21,9 +21,9 @@ Modes
   ``answer_timeout`` wall seconds: its last command is held, the miss is counted and
   reported, and after ``max_misses`` misses in a row the run fails with a clear error.
   The start is a handshake (:class:`moto_brake_sim.pacing.StartHandshake`): sample 0
-  goes out again until every expected controller has answered it (a reader or an answer
-  lost to a match that DDS completed on one side only), and is never passed over: a
-  miss of it sends it again.
+  is never passed over; after a match re-made on the simulator's side or a miss it goes
+  out again until every expected controller has answered it (a reader or an answer lost
+  to a match that DDS completed on one side only).
   Observers that report their progress hold the run when more than ``observer_lead``
   samples behind, so a loaded recorder slows the run instead of losing messages
   (:class:`moto_brake_sim.pacing.ObserverPacing`).
@@ -51,6 +51,7 @@ commands through ROS and acts on their answers.
 """
 from __future__ import annotations
 
+import functools
 import sys
 import time
 
@@ -177,10 +178,13 @@ class SimulatorNode(Node):
         self._command_fields = (command.index("sample"), command.index("torque"),
                                 command.index("wheel"))
         self._reject = Refusals(self.get_logger())
+        # writers each command reader ever matched (the start handshake watches them)
+        self._command_matches = [0, 0]
         self.command_subs = [
             make_subscription(self, intra, BrakeTorqueCommand, f"brake_torque/{w}",
                               lambda m, i=i: self._on_command(i, m), qos, codec=command,
-                              on_reject=self._reject)
+                              on_reject=self._reject,
+                              on_matched=functools.partial(self._on_command_match, i))
             for i, w in enumerate(WHEELS)]
         # observers that want every message report how far they are (pacing.ObserverPacing)
         self.create_subscription(ObserverProgress, "observer_progress", self._on_observer,
@@ -323,7 +327,7 @@ class SimulatorNode(Node):
             # realtime commands answer older samples too: keep when each went out
             self._sent_at.sent(k, now)
         elif k == 0:
-            self.opening.sent(now)
+            self.opening.sent(now, self._opening_matches())
         # the wheel speeds complete a controller's input
         self.wheel_pub.publish_values(wheel_speeds)
         # Nobody waits for these: they go out after the sample, off the loop's critical
@@ -351,6 +355,16 @@ class SimulatorNode(Node):
                                                    sample.pitch_rate, sample.valid_imu,
                                                    self._imu_variance))
 
+    def _on_command_match(self, wheel: int, total: int) -> None:
+        self._command_matches[wheel] = total
+
+    def _opening_matches(self) -> int:
+        """Matches ever made by the writers of the sample's topics and the command readers:
+        one made after sample 0 went out has not had it (the start handshake)."""
+        writers = (self.wheel_pub, self.speed_pub, self.imu_pub, *self.setpoint_pubs,
+                   *self.rider.pubs)
+        return sum(pub.matches for pub in writers) + sum(self._command_matches)
+
     def _send_opening_again(self) -> None:
         """The start handshake (lockstep, :mod:`moto_brake_sim.pacing`): sample 0 again,
         the spans it went out with to the wheels that have not answered it, then its sensor
@@ -359,8 +373,9 @@ class SimulatorNode(Node):
         at = stamp(sample.t)
         if self.opening.resends == 1:
             self.get_logger().info(
-                "sample 0 sent again: an expected controller has not answered it yet (DDS "
-                "may have matched a topic on the simulator's side only)")
+                "sample 0 sent again: an expected controller has not answered it, and a "
+                "match was re-made or the answer is late (DDS matches the two sides of a "
+                "topic on their own)")
         silent = [not answered for answered in self.answers.answered]
         setpoints, riders = self._opening_spans
         self._send_setpoints([span for span in setpoints if silent[span.wheel]], at)
@@ -448,7 +463,7 @@ class SimulatorNode(Node):
         now = time.monotonic()
         opening = self.sim.k == 0
         if not self.answers.timed_out(now - self._published_at):
-            if opening and self.opening.due(now):
+            if opening and self.opening.due(now, self._opening_matches()):
                 self._send_opening_again()
             return
         silent, failed = self.answers.count_misses()
