@@ -65,6 +65,53 @@ if not _config.CACHE_DIR:  # numba was imported before us: point it here all the
 
 DISABLED = bool(_config.DISABLE_JIT)
 
+# libm functions compiled code calls, and glibc's name of the bare routine behind each
+# (``__<name>_finite``, exported since glibc 2.15; the math headers no longer declare it)
+LIBM_ROUTINES = {"exp": "__exp_finite", "log": "__log_finite"}
+
+
+def bind_libm(routines=LIBM_ROUTINES) -> list[str]:
+    """Link compiled code's calls of ``exp`` and ``log`` to glibc's bare routines; returns
+    the names bound (none off glibc, with the JIT disabled, or where a symbol is missing).
+
+    glibc's ``exp`` (either version) is a wrapper: it calls the routine ``__exp_finite``
+    (the CPU's variant, e.g. FMA) and returns its result unchanged, setting ``errno``
+    when the result overflowed or underflowed to zero; compiled code never reads
+    ``errno``. The floats are the same without the wrapper's call per ``exp`` (the
+    model's tyre curve costs eight per physics step, a third of their time was the
+    wrapper). Interpreted code (``math.exp``) keeps the wrapper; its results are the
+    same. Cached machine code is linked by symbol name when it is loaded, so it takes
+    the binding too."""
+    import ctypes
+    import sys
+    if DISABLED or not sys.platform.startswith("linux"):
+        return []
+    try:
+        libm = ctypes.CDLL("libm.so.6")
+        try:
+            dlvsym = ctypes.CDLL(None).dlvsym
+        except AttributeError:             # glibc < 2.34: in libdl
+            dlvsym = ctypes.CDLL("libdl.so.2").dlvsym
+    except (OSError, AttributeError):
+        return []
+    dlvsym.restype = ctypes.c_void_p
+    dlvsym.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_char_p]
+    import llvmlite.binding as ll
+    from numba.core.registry import cpu_target
+    # numba binds its math symbols when its CPU context is made: make it first, then
+    # bind ours over them
+    _context = cpu_target.target_context
+    bound = []
+    for name, routine in routines.items():
+        addr = dlvsym(libm._handle, routine.encode(), b"GLIBC_2.15")
+        if addr:
+            ll.add_symbol(name, addr)
+            bound.append(name)
+    return bound
+
+
+LIBM_BOUND = bind_libm()
+
 
 def njit(fn=None, *, refcount: bool = True, **options):
     """``numba.njit`` with the project's options: cached on disk, no GIL held.
