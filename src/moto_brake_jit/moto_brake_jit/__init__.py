@@ -74,14 +74,16 @@ def bind_libm(routines=LIBM_ROUTINES) -> list[str]:
     """Link compiled code's calls of ``exp`` and ``log`` to glibc's bare routines; returns
     the names bound (none off glibc, with the JIT disabled, or where a symbol is missing).
 
-    glibc's ``exp`` (either version) is a wrapper: it calls the routine ``__exp_finite``
-    (the CPU's variant, e.g. FMA) and returns its result unchanged, setting ``errno``
-    when the result overflowed or underflowed to zero; compiled code never reads
-    ``errno``. The floats are the same without the wrapper's call per ``exp`` (the
-    model's tyre curve costs eight per physics step, a third of their time was the
-    wrapper). Interpreted code (``math.exp``) keeps the wrapper; its results are the
-    same. Cached machine code is linked by symbol name when it is loaded, so it takes
-    the binding too."""
+    glibc's ``exp`` (either symbol version) is a wrapper: it calls the routine
+    ``__exp_finite`` (the CPU's variant, e.g. FMA) and returns its result unchanged,
+    setting ``errno`` when the result overflowed or underflowed to zero; compiled code
+    never reads ``errno``. The floats are the same for every input, without the
+    wrapper's call per ``exp`` (the model's tyre curves take eight per physics step; a
+    third of their time was the wrapper). ``log`` likewise for every ``x >= 0``; for
+    ``x < 0`` (which no compiled code passes: its logs take a ratio above 1 or ``1 - u``
+    of a uniform ``u < 1``) both give NaN, numba's wrapper without the sign bit.
+    Interpreted code (``math.exp``, ``math.log``) keeps the wrappers. Cached machine code
+    is linked by symbol name when it is loaded, so it takes the binding too."""
     import ctypes
     import sys
     if DISABLED or not sys.platform.startswith("linux"):
