@@ -128,3 +128,24 @@ def test_the_bike_that_went_over_is_no_record():
     assert fig["pitch_over"] and fig["pitch_max_rad"] > math.pi / 2
     assert fig["braking_distance_m"] < fig["limit_distance_m"]
     assert fig["distance_ratio"] == math.inf and not fig["valid_stop"]
+
+
+def test_the_figures_shortcuts_give_numpys_floats():
+    """`evaluate`'s helpers stand in for np.mean / np.nan_to_num / the ripple's mask: the
+    same floats bit for bit (campaign tables compare figures across versions)."""
+    from moto_brake_eval import metrics
+    rng = np.random.default_rng(7)
+    for n in (1, 7, 128, 1000, 4097):
+        x = rng.normal(size=n) * 10.0 ** rng.integers(-3, 4, n)
+        assert metrics._mean(x) == float(np.mean(x))
+        assert metrics._rms(x) == float(math.sqrt(np.mean(x * x)))
+        y = x.copy()
+        y[rng.integers(0, n, max(1, n // 5))] = rng.choice([np.nan, np.inf, -np.inf])
+        assert metrics._nan_to_num(y).tobytes() == np.nan_to_num(y).tobytes()
+    torque = rng.normal(300.0, 40.0, 3000)
+    mask = rng.random(3000) < 0.9
+    kernel = np.ones(100) / 100
+    valid = np.zeros(3000, bool)
+    valid[50:2950] = True
+    diff = (torque - np.convolve(torque, kernel, mode="same"))[mask & valid]
+    assert metrics._ripple(torque, mask, 1e-3) == float(math.sqrt(np.mean(diff * diff)))

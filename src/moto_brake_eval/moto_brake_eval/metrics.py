@@ -50,6 +50,7 @@ How good the stop was against physics (`physical_limit`, `adhesion_utilisation`)
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -78,9 +79,23 @@ FIGURE_TYPES.update({
     "valid_stop": bool, "distance_ratio": float})
 
 
+def _mean(x) -> float:
+    """``np.mean`` of a 1-D float array, the same float (its pairwise sum over the size)
+    without its argument handling (a few us a call, a dozen calls a run)."""
+    return float(np.add.reduce(x) / x.size)
+
+
 def _rms(x) -> float:
     x = np.asarray(x, dtype=float)
-    return float(math.sqrt(np.mean(x * x))) if x.size else float("nan")
+    return float(math.sqrt(_mean(x * x))) if x.size else float("nan")
+
+
+@lru_cache(maxsize=8)
+def _box(n: int) -> np.ndarray:
+    """The moving average's kernel of ``n`` samples (read-only, shared)."""
+    kernel = np.ones(n) / n
+    kernel.flags.writeable = False
+    return kernel
 
 
 def _ripple(torque, mask, dt: float) -> float:
@@ -88,25 +103,27 @@ def _ripple(torque, mask, dt: float) -> float:
     n = max(1, int(round(RIPPLE_WINDOW_S / dt)))
     if torque.size < n or not mask.any():
         return float("nan")
-    kernel = np.ones(n) / n
-    smooth = np.convolve(torque, kernel, mode="same")
+    smooth = np.convolve(torque, _box(n), mode="same")
     # edges of the moving average see zero padding: leave half a window out at each end
-    valid = np.zeros_like(mask)
-    valid[n // 2: torque.size - n // 2] = True
-    m = mask & valid
-    return _rms((torque - smooth)[m]) if m.any() else float("nan")
+    inner = slice(n // 2, torque.size - n // 2)
+    m = mask[inner]
+    return _rms(torque[inner][m] - smooth[inner][m]) if m.any() else float("nan")
 
 
+# 1-D arrays here: ``x[1:] - x[:-1]`` is np.diff, ``m.nonzero()[0]`` np.flatnonzero (without
+# their argument handling, a few us a call)
 def _switches(region, mask) -> int:
     r = np.asarray(region)[mask]
-    return int(np.count_nonzero(np.diff(r))) if r.size > 1 else 0
+    return int(np.count_nonzero(r[1:] - r[:-1])) if r.size > 1 else 0
 
 
 def _intervals(mask) -> list[int]:
     """Lengths (samples) of the runs of consecutive True in ``mask``."""
-    m = np.concatenate(([False], np.asarray(mask, bool), [False])).astype(np.int8)
-    d = np.diff(m)
-    return list(np.flatnonzero(d == -1) - np.flatnonzero(d == 1))
+    mask = np.asarray(mask, bool)
+    m = np.zeros(mask.size + 2, np.int8)
+    m[1:-1] = mask
+    d = m[1:] - m[:-1]
+    return list((d == -1).nonzero()[0] - (d == 1).nonzero()[0])
 
 
 def limit_distance(x, mu_peak, x_onset: float, v_onset: float, v_end: float, g: float,
@@ -121,7 +138,7 @@ def limit_distance(x, mu_peak, x_onset: float, v_onset: float, v_end: float, g: 
     x, mu = x[keep], mu[keep]
     if not x.size or not (v_onset > v_end >= 0.0):
         return float("nan")
-    change = np.flatnonzero(np.diff(mu) != 0.0) + 1
+    change = (mu[1:] - mu[:-1] != 0.0).nonzero()[0] + 1
     starts = np.concatenate(([x_onset], x[change]))
     mus = np.concatenate(([mu[0]], mu[change]))
     v2, v2_end, pos = v_onset * v_onset, v_end * v_end, x_onset
@@ -136,6 +153,23 @@ def limit_distance(x, mu_peak, x_onset: float, v_onset: float, v_end: float, g: 
         v2 -= 2.0 * a * (end - pos)
         pos = end
     return float("nan")  # not reached: the last section is unbounded
+
+
+def _column(record, name: str, size: int) -> np.ndarray:
+    """A float column of the record, all NaN where the record has none."""
+    col = getattr(record, name, None)
+    return np.full(size, np.nan) if col is None else np.asarray(col, float)
+
+
+_FLOAT_MAX = float(np.finfo(float).max)
+
+
+def _nan_to_num(x) -> np.ndarray:
+    """``np.nan_to_num`` of a float column (NaN 0, +-inf +-max float) in two array
+    operations instead of its six."""
+    x = np.clip(np.asarray(x, float), -_FLOAT_MAX, _FLOAT_MAX)   # NaN stays NaN
+    x[np.isnan(x)] = 0.0
+    return x
 
 
 def _geometry(record):
@@ -154,11 +188,13 @@ def physical_limit(record) -> dict:
     t = np.asarray(record.t, float)
     v = np.asarray(record.v, float)
     x = np.asarray(record.x, float)
-    mu = np.asarray(getattr(record, "mu_peak", np.full(t.size, np.nan)), float)
-    pitch = np.asarray(getattr(record, "pitch", np.full(t.size, np.nan)), float)
+    mu = _column(record, "mu_peak", t.size)
+    pitch = _column(record, "pitch", t.size)
     lift_decel = g * l_f / h
     threshold = math.atan2(l_f, h)
-    pitch_max = float(np.nanmax(pitch)) if t.size and np.isfinite(pitch).any() else math.nan
+    # np.nanmax of a float array is this reduction
+    pitch_max = (float(np.fmax.reduce(pitch)) if t.size and np.isfinite(pitch).any()
+                 else math.nan)
     out = {"rear_lift_limit_decel": lift_decel, "pitch_over_threshold_rad": threshold,
            "pitch_max_rad": pitch_max,
            "pitch_over": bool(math.isfinite(pitch_max) and pitch_max > threshold)}
@@ -166,9 +202,8 @@ def physical_limit(record) -> dict:
     out.update(brake_onset_time_s=nan, brake_onset_speed=nan, braking_distance_m=nan,
                limit_distance_m=nan, limit_mu_peak_min=nan, limit_mu_peak_max=nan,
                braking_rate_z=nan, adhesion_utilisation=nan)
-    cmd = np.nan_to_num(np.asarray(record.torque_cmd_f, float)) + \
-        np.nan_to_num(np.asarray(record.torque_cmd_r, float))
-    braking = np.flatnonzero(cmd > 0.0)
+    cmd = _nan_to_num(record.torque_cmd_f) + _nan_to_num(record.torque_cmd_r)
+    braking = (cmd > 0.0).nonzero()[0]
     valid = bool(record.stopped) and not out["pitch_over"]
     out["valid_stop"] = valid
     out["distance_ratio"] = nan if valid else math.inf
@@ -189,12 +224,12 @@ def physical_limit(record) -> dict:
     if valid and lim > 0.0 and math.isfinite(lim):
         out["distance_ratio"] = out["braking_distance_m"] / lim
     hi, lo = (f * v_on for f in UTILISATION_WINDOW)
-    i1 = np.flatnonzero(v[k0:] <= hi)
-    i2 = np.flatnonzero(v[k0:] <= lo)
+    i1 = (v[k0:] <= hi).nonzero()[0]
+    i2 = (v[k0:] <= lo).nonzero()[0]
     if i1.size and i2.size and i2[0] > i1[0]:
         a, b = k0 + int(i1[0]), k0 + int(i2[0])
         z = (v[a] - v[b]) / (g * (t[b] - t[a]))
-        k_peak = float(np.mean(mu[a:b]))
+        k_peak = _mean(mu[a:b])
         out["braking_rate_z"] = float(z)
         out["adhesion_utilisation"] = float(z / k_peak) if k_peak > 0 else nan
     return out
@@ -216,9 +251,10 @@ def evaluate(record) -> dict:
         out[f"rmse_{wheel}"] = _rms(s_true[active])
         out[f"controlled_time_{wheel}_s"] = float(np.count_nonzero(active) * dt)
         locked = np.asarray(getattr(record, f"locked_{tag}"), bool)
-        out[f"lock_time_{wheel}_s"] = float(np.count_nonzero(locked & above) * dt)
+        locked_above = locked & above
+        out[f"lock_time_{wheel}_s"] = float(np.count_nonzero(locked_above) * dt)
         out[f"lock_time_{wheel}_total_s"] = float(np.count_nonzero(locked) * dt)
-        spans = _intervals(locked & above)
+        spans = _intervals(locked_above)
         out[f"lock_events_{wheel}"] = sum(1 for n in spans if n * dt > LOCK_EVENT_MIN_S)
         out[f"lock_longest_{wheel}_s"] = float(max(spans, default=0) * dt)
         out[f"torque_ripple_{wheel}"] = _ripple(getattr(record, f"torque_cmd_{tag}"), active, dt)
