@@ -72,8 +72,7 @@ class VehicleParams:
     CdA: float = _p("aero", 0.50, 0.0, 5.0, lo_open=False, unit="m^2")
 
     def __post_init__(self):
-        _validate_vehicle({f.name: getattr(self, f.name) for f in fields(self)},
-                          "<VehicleParams>")
+        _validate_vehicle({n: getattr(self, n) for n in _NAMES}, "<VehicleParams>")
 
     # Derived quantities used throughout (eq. (25)).
     @property
@@ -102,7 +101,7 @@ class VehicleParams:
         return self.g * self.l_f / self.h
 
     def replace(self, **changes: Any) -> "VehicleParams":
-        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        values = {n: getattr(self, n) for n in _NAMES}
         values.update(changes)
         return VehicleParams(**values)
 
@@ -126,15 +125,18 @@ _SECTIONS: dict[str, list] = {}
 for _f in fields(VehicleParams):
     if "section" in _f.metadata:
         _SECTIONS.setdefault(_f.metadata["section"], []).append(_f)
+# the field names, and (name, file key, bounds) of each number field: taken from the
+# fields once (a campaign case builds a vehicle; `fields()` costs more than a check)
+_NAMES = tuple(f.name for f in fields(VehicleParams))
+_CHECKS = tuple((f.name, f"{f.metadata['section']}.{f.name}", f.metadata["lo"],
+                 f.metadata["hi"], f.metadata["lo_open"], f.metadata["hi_open"])
+                for f in fields(VehicleParams) if "section" in f.metadata)
 
 
 def _validate_vehicle(values: Mapping[str, Any], file: Any) -> None:
-    for f in fields(VehicleParams):
-        md = f.metadata
-        if "section" not in md:
-            continue
-        yamlio.number(values[f.name], file, f"{md['section']}.{f.name}", lo=md["lo"],
-                      hi=md["hi"], lo_open=md["lo_open"], hi_open=md["hi_open"])
+    for name, key, lo, hi, lo_open, hi_open in _CHECKS:
+        yamlio.number(values[name], file, key, lo=lo, hi=hi, lo_open=lo_open,
+                      hi_open=hi_open)
     l, lf, lr = values["wheelbase"], values["l_f"], values["l_r"]
     if abs(lf + lr - l) > 1e-6 * max(1.0, l):
         raise ConfigError(file, "chassis.wheelbase", l,
