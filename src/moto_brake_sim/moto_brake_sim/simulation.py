@@ -64,15 +64,18 @@ class Simulation:
         self.sensors = SensorModel(scenario.sensors, dt=scenario.dt)
         self.imu = ImuModel(scenario.sensors.imu, seed=self.sensors.seed, dt=scenario.dt,
                             g=self.vehicle.g)
-        self.reset()
+        self._start()      # the sensors and the IMU start in their reset state
 
     def reset(self) -> None:
+        self.sensors.reset()
+        self.imu.reset()
+        self._start()
+
+    def _start(self) -> None:
         if self.model.road_profile is not self.scenario.road_profile:
             self.model.road_profile = self.scenario.road_profile
         self._jumps = list(self.scenario.speed_jumps)
         self.model.reset(self.scenario.v0)
-        self.sensors.reset()
-        self.imu.reset()
         self.k = 0
         self._sample: SensorSample | None = None
         # t_max counted in whole periods so `done` never depends on float accumulation
