@@ -30,7 +30,9 @@ commanded at k-1 - never from the simulator's truth:
    the available friction by construction;
 7. mu jump: the a-priori residual of the chosen model, low-passed, in units of its bound
    ``B = max(jump_min, jump_threshold mu_p, jump_noise s_res)`` (``s_res`` the residual's
-   own noise std, from the wheel speed's noise estimated online: `jump_bound`), enters a
+   own noise std, from the wheel speed's noise estimated online; plus the mu error of
+   the load estimate's lag at its own rate, ``mu_p PITCH_ACC_TIME |dFz/dt| / Fz``:
+   `jump_bound`), enters a
    CUSUM test (Page's cumulative sum; Basseville & Nikiforov, *Detection of Abrupt
    Changes*, 1993, ch. 2): ``g = max(0, g + |res|/B - jump_drift)``, a jump when ``g``
    reaches ``(1 - jump_drift) jump_hold / dt`` - a residual at the bound for
@@ -59,8 +61,10 @@ AAC 2019), ``dmu/dlambda`` at the operating point, is reported from the chosen c
 Limits: the slip controller holds lambda near its set-point, so once the search has
 ended the data excite the curve only near the operating point (the forgetting is
 bounded by a covariance-trace limit so the unexcited direction does not wind up); the
-load from (25) ignores the suspension's pitch dynamics (a few per cent of Fz during
-the fork dive); the estimator assumes the nominal J, r, tau, sigma, m, h, l_f, l_r.
+load ignores the heave acceleration, and its pitch term lags the transfer term by the
+pitch acceleration's low-pass (10-15 % of a light rear's load for ~10 ms at a step of
+the front's force; the jump test's bound allows for it); the estimator assumes the
+nominal J, r, tau, sigma, m, h, l_f, l_r.
 """
 from __future__ import annotations
 
@@ -75,6 +79,7 @@ from moto_brake_jit import njit
 from .estimation_config import EstimationConfig
 from .rls_bank import (B_COST, B_P11, B_P12, B_P22, B_PHI1, B_ROWS, B_T2, B_TH1,
                        B_TH3, bank_update)
+from .speed_estimator import PITCH_ACC_TIME
 
 P0 = 4.0          # prior covariance of (t1, t3) after a (re)start
 TRACE_MAX = 50.0  # covariance-trace limit (bounded forgetting)
@@ -99,10 +104,11 @@ JUMP_SLIP_MIN = 0.02
 FP_SIZE = 22
 # fs: scalar state (the bank's per-model state is `bank`, rows `B_*`); FS_SUM the CUSUM,
 # FS_SETTLED 1 once the residual has been within the drift since the test armed, FS_D2
-# the mean square of the wheel speed's second difference (its noise), FS_W_PREV2 w_{k-2}
+# the mean square of the wheel speed's second difference (its noise), FS_W_PREV2 w_{k-2},
+# FS_FZ_PREV the load of the last regression sample (NaN after a gap: the load's rate)
 (FS_T, FS_W_PREV, FS_V_PREV, FS_PHI2, FS_N, FS_RES, FS_SUM, FS_BEST, FS_SETTLED, FS_D2,
- FS_W_PREV2) = range(11)
-FS_SIZE = 11
+ FS_W_PREV2, FS_FZ_PREV) = range(12)
+FS_SIZE = 12
 # fo: the FrictionEstimate fields in their order; it is also the estimate held (with
 # mu = NaN, not updated) while the regression pauses
 (FO_MU, FO_SLIP, FO_TH1, FO_TH2, FO_TH3, FO_PEAK_SLIP, FO_PEAK_MU, FO_TARGET, FO_XBS,
@@ -294,6 +300,7 @@ def friction_reset(fs, bank, fo):
     fs[FS_W_PREV2] = math.nan
     fs[FS_V_PREV] = math.nan
     fs[FS_D2] = 0.0
+    fs[FS_FZ_PREV] = math.nan
     bank[B_PHI1, :] = 0.0
     fs[FS_PHI2] = 0.0
     friction_restart(fs, bank)
@@ -328,15 +335,27 @@ def friction_load(fp, a_hat, pitch_acc):
 
 
 @njit
-def jump_bound(fp, mu_p, Fz, d2):
+def jump_bound(fp, mu_p, Fz, d2, fz_rate):
     """The residual's bound (step 7): ``max(jump_min, jump_threshold mu_p, jump_noise
     s_res)``, ``s_res`` the low-passed residual's noise std for the wheel-speed noise
     whose second difference has mean square ``d2`` (white noise assumed; the wheel's own
     motion barely enters a second difference). Without the noise term a noisy tone ring
     (a few tenths of rad/s, i.e. J dw/dt of tens of per cent of mu per sample) crosses a
-    bound set for the curve alone many times a second."""
+    bound set for the curve alone many times a second.
+
+    Plus the mu error of the load estimate's lag at the estimated load's rate
+    ``fz_rate`` [N/s]: ``mu_p PITCH_ACC_TIME |dFz/dt| / Fz`` (step 3). At a step of
+    the braking force the suspension's forces have not moved, so the body's pitch
+    acceleration balances the transfer ``m h a`` and the true load stays put; the
+    estimate's transfer term moves at once while its pitch term, low-passed over
+    ``PITCH_ACC_TIME``, catches up: the estimate is off by about ``PITCH_ACC_TIME`` times
+    its own rate, which the real load (the suspension's ~2 Hz) never has. Without it the
+    rear's estimate read 10-15 % light for ~10 ms as the front met a new road, and that
+    was declared as the rear's jump before the rear got there."""
     noise = fp[FP_NOISE_GATE] * fp[FP_NOISE_GAIN] * math.sqrt(d2) / Fz
-    return max(fp[FP_JUMP_MIN], fp[FP_JUMP_THR] * max(mu_p, 0.0), noise)
+    mu = max(mu_p, 0.0)
+    return max(fp[FP_JUMP_MIN], fp[FP_JUMP_THR] * mu, noise) \
+        + mu * PITCH_ACC_TIME * fz_rate / Fz
 
 
 @njit
@@ -372,7 +391,8 @@ def jump_cusum(fp, fs, z):
 
 
 @njit
-def _hold(fo):
+def _hold(fs, fo):
+    fs[FS_FZ_PREV] = math.nan       # no load rate across a gap
     fo[FO_MU] = math.nan
     fo[FO_JUMP] = 0.0
     fo[FO_UPDATED] = 0.0
@@ -396,17 +416,20 @@ def friction_step(fp, fs, bank, fo, w, v_hat, a_hat, valid, T_cmd_prev, armed, v
         d2 = w - 2.0 * w_prev + w_prev2
         fs[FS_D2] += fp[FP_K_NOISE] * (d2 * d2 - fs[FS_D2])
     if not (ok and math.isfinite(w_prev) and math.isfinite(v_prev)):
-        _hold(fo)
+        _hold(fs, fo)
         return
     v = 0.5 * (v_hat + v_prev)
     wm = 0.5 * (w + w_prev)
     if not (v > v_min and w > 0.0 and w_prev > 0.0 and T_avg > 0.0):
-        _hold(fo)
+        _hold(fs, fo)
         return
     Fz = friction_load(fp, a_hat, pitch_acc)
     if Fz < fp[FP_FZ_MIN]:
-        _hold(fo)
+        _hold(fs, fo)
         return
+    fz_prev = fs[FS_FZ_PREV]
+    fz_rate = abs(Fz - fz_prev) / fp[FP_DT] if fz_prev > 0.0 else 0.0
+    fs[FS_FZ_PREV] = Fz
     r = fp[FP_R]
     dt = fp[FP_DT]
     lam = (v - wm * r) / v
@@ -431,8 +454,8 @@ def friction_step(fp, fs, bank, fo, w, v_hat, a_hat, valid, T_cmd_prev, armed, v
     if armed and abs(pitch_acc) < PITCH_ACC_GATE:
         # below JUMP_SLIP_MIN the test holds its state (see there)
         if lam > JUMP_SLIP_MIN:
-            jump = jump_cusum(fp, fs, jump_excess(fp, res, jump_bound(fp, mu_p, Fz,
-                                                                      fs[FS_D2]), Fz))
+            bound = jump_bound(fp, mu_p, Fz, fs[FS_D2], fz_rate)
+            jump = jump_cusum(fp, fs, jump_excess(fp, res, bound, Fz))
     else:
         fs[FS_SUM] = 0.0
         fs[FS_SETTLED] = 0.0

@@ -41,6 +41,9 @@ from moto_brake_jit import njit
 from .estimation_config import EstimationConfig
 
 FREE_ACCEL = 1.0   # [m/s^2] a wheel counts as free rolling only while the bike barely brakes
+# [s] low-pass time constant of the pitch acceleration (the gyro's rate differenced: its
+# noise); the load estimate's pitch term lags by it (`friction_estimator.jump_bound`)
+PITCH_ACC_TIME = 0.005
 
 # sp: parameters of `speed_step`
 (SP_R_F, SP_R_R, SP_DT, SP_G, SP_Q_V, SP_Q_B, SP_R, SP_K_QD, SP_FREE_SLIP, SP_TILT,
@@ -73,7 +76,7 @@ def speed_params(config: EstimationConfig, r_f: float, r_r: float, dt: float,
     sp[SP_Q_V] = (c.accel_noise * dt) ** 2
     sp[SP_Q_B] = c.bias_walk ** 2 * dt
     sp[SP_R] = c.wheel_noise ** 2
-    sp[SP_K_QD] = 1.0 - math.exp(-dt / 0.005)   # 5 ms low-pass of d(pitch rate)/dt
+    sp[SP_K_QD] = 1.0 - math.exp(-dt / PITCH_ACC_TIME)   # low-pass of d(pitch rate)/dt
     sp[SP_FREE_SLIP] = c.free_slip
     sp[SP_TILT] = 1.0 if c.tilt_compensation else 0.0
     # the bias starts known to +-0.1 m/s^2 only when it is modelled at all

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 from moto_brake_control.estimation_config import EstimationConfig
 from moto_brake_control.friction_estimator import (FP_FZ0, FP_J, FP_K_RES, FP_R, FS_SIZE,
-                                                   LOAD_GATE, friction_params, jump_bound,
-                                                   jump_cusum, jump_excess)
+                                                   LOAD_GATE, PITCH_ACC_TIME,
+                                                   friction_params, jump_bound, jump_cusum,
+                                                   jump_excess)
 from moto_brake_eval.closed_loop import run_offline
 from moto_brake_eval.estimation_metrics import jump_delays
 from moto_brake_sim.params import load_vehicle
@@ -41,8 +42,11 @@ def test_light_wheel_counts_a_rise_against_a_load_scaled_bound_and_no_drop():
     fp = friction_params(c, "rear", VEH, 1e-3)
     mu_p = 1.0
     full = fp[FP_FZ0]
-    bound = jump_bound(fp, mu_p, full, 0.0)       # no wheel-speed noise
+    bound = jump_bound(fp, mu_p, full, 0.0, 0.0)  # no wheel-speed noise, a steady load
     assert bound == max(c.jump_min, c.jump_threshold * mu_p)
+    # a load changing at 2 N/ms: its estimate's lag (PITCH_ACC_TIME) as a mu error on top
+    assert jump_bound(fp, mu_p, full, 0.0, 2000.0) == pytest.approx(
+        bound + mu_p * PITCH_ACC_TIME * 2000.0 / full)
     # a loaded wheel: either sign, in units of the bound
     assert jump_excess(fp, 1.5 * bound, bound, full) == pytest.approx(1.5)
     assert jump_excess(fp, -1.5 * bound, bound, full) == pytest.approx(1.5)
@@ -69,7 +73,7 @@ def test_the_noise_floor_is_the_low_passed_residual_std_of_white_wheel_speed_noi
         acc += k * (y - acc)
         lp[i] = acc
     d2 = float(np.mean(np.diff(n, 2) ** 2))
-    assert jump_bound(fp, 1.0, Fz, d2) == pytest.approx(float(np.std(lp[1000:])), rel=0.02)
+    assert jump_bound(fp, 1.0, Fz, d2, 0.0) == pytest.approx(float(np.std(lp[1000:])), rel=0.02)
 
 
 def _samples_to_jump(fp, zs):
