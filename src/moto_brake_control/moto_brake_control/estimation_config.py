@@ -80,6 +80,13 @@ class EstimationConfig:
                               lo=1e-3, hi=100.0)
     restart_factor: float = param(0.5, "auto: search restart at this fraction of lambda* "
                                   "after a mu jump", lo=0.0, hi=1.0)
+    search_window: float = param(0.0, "auto: the search ends only once the measured mu, "
+                                 "averaged over windows of this length, has stopped rising "
+                                 "with the slip (search_slope); 0 = the fit alone ends it",
+                                 "s", lo=0.0, hi=1.0)
+    search_slope: float = param(0.5, "auto: mu counts as no longer rising below this "
+                                "relative rise per unit of slip (window to window)",
+                                lo=0.0, hi=100.0)
     probe_slip: float = param(0.01, "auto: after the search, lambda* + probe_slip is tried "
                               "in every other window and the offset moves by it "
                               "(perturb and observe); 0 = off", lo=0.0, hi=0.2)

@@ -14,7 +14,8 @@ the same way):
   itself at or above the target, the slip below the target earlier in the same search
   and 30 regression samples since the start (the data then
   reach beyond the point the policy will sit at, so the target is interpolated, not
-  extrapolated);
+  extrapolated); with ``search_window`` > 0 the search also needs the evidence of the
+  measured data that mu has stopped rising with the slip (`search_evidence`);
 * TRACK - lambda* follows the fitted target slip (the smallest slip where mu is
   ``(1 - margin)`` of its fitted peak) plus a learnt offset, with the rate limit
   ``track_rate``; the estimator's jump test is armed. The offset comes from a
@@ -57,14 +58,18 @@ PHASE_NAMES = ("SEARCH", "TRACK")
 
 # pp: parameters of `policy_step`
 (PP_SEARCH_START, PP_SEARCH_RATE, PP_DT, PP_SLIP_CAP, PP_CONFIRM, PP_TRACK_RATE,
- PP_RESTART, PP_PROBE_SLIP, PP_PROBE_N, PP_PROBE_GAIN) = range(10)
-PP_SIZE = 10
+ PP_RESTART, PP_PROBE_SLIP, PP_PROBE_N, PP_PROBE_GAIN, PP_SEARCH_N, PP_SEARCH_SLOPE) = range(12)
+PP_SIZE = 12
 # ps: state; the probe's: PS_OFFSET learnt offset, PS_PROBING 1 in a window at
 # lambda* + probe_slip, PS_PN samples of the window, PS_PSUM / PS_PCNT the sum and count
 # of its measured mu after the settling, PS_MU_BASE the previous window's mean
+# the search's evidence (`search_evidence`): PS_FLAT 1 once the last comparison found mu
+# no longer rising with the slip, PS_EN / PS_EMU / PS_ESLIP the window's count and sums of
+# measured mu and slip, PS_EMU_REF / PS_ESLIP_REF the means of the window compared with
 (PS_PHASE, PS_SETPOINT, PS_JUMPS, PS_LOW, PS_WAITING, PS_RESTART_FIT, PS_SLIP_LP,
- PS_OFFSET, PS_PROBING, PS_PN, PS_PSUM, PS_PCNT, PS_MU_BASE) = range(13)
-PS_SIZE = 13
+ PS_OFFSET, PS_PROBING, PS_PN, PS_PSUM, PS_PCNT, PS_MU_BASE, PS_FLAT, PS_EN, PS_EMU,
+ PS_ESLIP, PS_EMU_REF, PS_ESLIP_REF) = range(19)
+PS_SIZE = 19
 # the first part of a probe window left out of its mean: the slip loop settling at the
 # new lambda* (actuator ~16 ms, tyre relaxation sigma/v ~10-30 ms)
 PROBE_SETTLE = 0.2
@@ -73,6 +78,10 @@ PROBE_SETTLE = 0.2
 # the raw reading let lambda* climb along the noise's upper envelope (far past the peak
 # while the lift guard, not the road, held the front torque)
 LEAD_FILTER = 20.0
+# the search's evidence compares two windows only once the slip has risen this much
+# between them (the comparison is a secant of the curve: over a smaller step the
+# window means' noise is the larger part of the change)
+EVIDENCE_SLIP = 0.01
 
 
 def policy_params(config: EstimationConfig, dt: float) -> np.ndarray:
@@ -83,6 +92,8 @@ def policy_params(config: EstimationConfig, dt: float) -> np.ndarray:
     pp[PP_RESTART] = c.restart_factor
     pp[PP_PROBE_SLIP], pp[PP_PROBE_GAIN] = c.probe_slip, c.probe_gain
     pp[PP_PROBE_N] = max(1, round(c.probe_time / dt))
+    pp[PP_SEARCH_N] = round(c.search_window / dt)   # 0: no evidence test
+    pp[PP_SEARCH_SLOPE] = c.search_slope
     return pp
 
 
@@ -97,6 +108,65 @@ def policy_reset(pp, ps):
     ps[PS_SLIP_LP] = 0.0       # the slip, low-passed (the search lead)
     ps[PS_OFFSET] = 0.0
     probe_restart(ps)
+    evidence_restart(ps)
+
+
+@njit
+def evidence_restart(ps):
+    """The search's evidence starts again: no window, no reference, mu not seen flat."""
+    ps[PS_FLAT] = 0.0
+    ps[PS_EN] = 0.0
+    ps[PS_EMU] = 0.0
+    ps[PS_ESLIP] = 0.0
+    ps[PS_EMU_REF] = math.nan
+    ps[PS_ESLIP_REF] = math.nan
+
+
+@njit
+def search_evidence(pp, ps, mu, slip, sp):
+    """One SEARCH sample of the evidence that mu has stopped rising (``PS_FLAT``), from
+    the measured mu and slip of this sample (skipped where mu is not measured).
+
+    The peak search of a hill-climbing ABS ends where the measured friction stops growing
+    with the slip (Drakunov et al. 1995, the sign of dmu along the slip ramp; the same
+    test as the probe's in TRACK): windows of ``search_window`` are averaged, and a window
+    whose mean slip lies at least ``EVIDENCE_SLIP`` above the reference window's is
+    compared with it: mu is flat when it rose by less than ``search_slope`` x mu x the
+    slip's rise (a secant slope, relative). A window whose slip lies below the
+    reference's becomes the reference (the slip came back down); one with too small a
+    rise is not compared (the reference stays). Why windows of the measured mu and not
+    the fit: the fit's young target, or its target biased low by a slower actuator than
+    its model, is passed by the first application's overshoot and ended the search at a
+    small fraction of a flat curve's peak slip (dry cobblestone, 0.40); over a window the
+    ``J dw/dt`` part of the measured mu sums to ``J (w_end - w_start)`` (the noise
+    telescopes) and on the ramp the modelled torque's lead over a lagging actuator is
+    about constant, so it drops out of the difference of two windows. A window whose
+    mean slip lies more than ``SEARCH_LEAD`` above lambda* (``sp``) is left out."""
+    if not math.isfinite(mu):
+        return
+    ps[PS_EN] += 1.0
+    ps[PS_EMU] += mu
+    ps[PS_ESLIP] += slip
+    if ps[PS_EN] < pp[PP_SEARCH_N]:
+        return
+    mu_w = ps[PS_EMU] / ps[PS_EN]
+    slip_w = ps[PS_ESLIP] / ps[PS_EN]
+    ps[PS_EN] = 0.0
+    ps[PS_EMU] = 0.0
+    ps[PS_ESLIP] = 0.0
+    if slip_w > sp + SEARCH_LEAD:
+        # the slip ran ahead of the ramp (the first application's overshoot): the tyre's
+        # relaxation and the load's pitch transient, not the curve, set its mu
+        return
+    rise = slip_w - ps[PS_ESLIP_REF]
+    if math.isfinite(rise) and rise < EVIDENCE_SLIP and rise >= 0.0:
+        # too small a step for a secant: the reference stays for a later rise
+        return
+    if math.isfinite(rise) and rise > 0.0:
+        gain = mu_w - ps[PS_EMU_REF]
+        ps[PS_FLAT] = 1.0 if gain < pp[PP_SEARCH_SLOPE] * abs(ps[PS_EMU_REF]) * rise else 0.0
+    ps[PS_EMU_REF] = mu_w
+    ps[PS_ESLIP_REF] = slip_w
 
 
 @njit
@@ -151,6 +221,7 @@ def policy_step(pp, ps, fo, active):
         ps[PS_WAITING] = 1.0
         ps[PS_OFFSET] = 0.0
         probe_restart(ps)
+        evidence_restart(ps)
         return ps[PS_SETPOINT]
     if not active:
         return ps[PS_SETPOINT]
@@ -165,6 +236,7 @@ def policy_step(pp, ps, fo, active):
             ps[PS_WAITING] = 0.0
             ps[PS_RESTART_FIT] = 1.0
             ps[PS_LOW] = slip
+            evidence_restart(ps)
         sp = ps[PS_SETPOINT]
         if updated and ps[PS_LOW] <= sp:
             # the ramp starts once the slip has come down to lambda* (after a jump it
@@ -174,6 +246,9 @@ def policy_step(pp, ps, fo, active):
             sp = min(min(pp[PP_SLIP_CAP], sp + pp[PP_SEARCH_RATE] * pp[PP_DT]),
                      max(sp, ps[PS_SLIP_LP] + SEARCH_LEAD))
             ps[PS_SETPOINT] = sp
+        if updated and pp[PP_SEARCH_N] > 0.0 and ps[PS_WAITING] == 0.0:
+            search_evidence(pp, ps, fo[FO_MU], slip, sp)
+        flat = ps[PS_FLAT] != 0.0 or pp[PP_SEARCH_N] <= 0.0
         tgt = fo[FO_TARGET]
         # the set-point itself must have come up to the target (after a jump the slip
         # can sit high while the fresh fit has seen nothing of the new road)
@@ -184,7 +259,7 @@ def policy_step(pp, ps, fo, active):
         # young fit's target and ended the search long before the peak of a flat curve
         if updated and math.isfinite(tgt) and ps[PS_SLIP_LP] >= tgt + pp[PP_CONFIRM] \
                 and sp >= tgt and fo[FO_SAMPLES] >= MIN_SAMPLES \
-                and ps[PS_LOW] <= tgt - pp[PP_CONFIRM]:
+                and ps[PS_LOW] <= tgt - pp[PP_CONFIRM] and flat:
             ps[PS_PHASE] = TRACK
         return sp
     if pp[PP_PROBE_SLIP] > 0.0 and updated:

@@ -45,6 +45,7 @@
       search_start: 0.05476847590826046   # tuned
       search_rate: 0.8559317205490949   # tuned
       confirm_slip: 0.01
+      search_window: 0.0   # the search's evidence test off: it ends dry cobblestone's early searches, but the longer first application locked rears on dry asphalt (docs/control.md, Limits)
       slip_cap: 0.45
       track_rate: 0.22637409470260533   # tuned
       restart_factor: 0.8016991465392007   # tuned

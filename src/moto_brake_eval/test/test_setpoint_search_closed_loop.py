@@ -1,0 +1,68 @@
+"""The `auto` set-point's search on a flat curve with a slow, delayed actuator.
+
+Dry cobblestone (peak slip 0.40, mu within 3 % of its peak from ~0.31): with an
+actuator at 7 Hz and 4 ms of delay (the estimator's model: 10 Hz, none) the young fit's
+target sits far below the peak and the first application's overshoot passes it, so a
+search ended by the fit alone ends within ~50 ms at a slip of ~0.06 and lambda* then
+creeps up at the tracking rate. With the evidence test (`search_window`) the search ends
+only once the measured mu, averaged over windows, has stopped rising with the slip:
+it ends near the peak and the stop is shorter (docs/control.md, "The auto set-point").
+"""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from moto_brake_control.config import load_controller_config
+from moto_brake_control.setpoint_policy import TRACK
+from moto_brake_eval.closed_loop import nominal_vehicle, run_offline
+from moto_brake_eval.metrics import evaluate
+from moto_brake_sim.scenario import load_scenario
+
+# dry cobblestone (config/roads.yaml), Burckhardt (24)
+COBBLE = (1.3713, 6.4565, 0.6691)
+
+
+def _mu(lam):
+    t1, t2, t3 = COBBLE
+    return t1 * (1.0 - math.exp(-t2 * lam)) - t3 * lam
+
+
+def _rising_edge(q):
+    """The slip below the peak where mu is ``q`` of the peak."""
+    t1, t2, t3 = COBBLE
+    peak = math.log(t1 * t2 / t3) / t2
+    lo, hi = 0.0, peak
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if _mu(mid) >= q * _mu(peak) else (mid, hi)
+    return hi
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_search_on_a_flat_curve_with_a_slow_actuator_ends_near_the_peak(seed):
+    base = load_scenario("emergency_dry_cobblestone")
+    scenario = base.replace(sensors=dataclasses.replace(
+        base.sensors, seed=seed, noise={"w_f": 0.2, "w_r": 0.2, "v": 0.0}))
+    vehicle = dataclasses.replace(nominal_vehicle(), actuator_bandwidth_hz=7.0,
+                                  actuator_delay_s=0.004)
+    off = load_controller_config("abs")   # ships with the evidence test off (Limits)
+    cfg = off.replace(estimation=off.estimation.replace(search_window=0.05))
+    edge = _rising_edge(0.97)
+    ratio = {}
+    for name, c in (("evidence", cfg), ("fit alone", off)):
+        rec = run_offline(scenario, c, vehicle=vehicle)
+        fig = evaluate(rec)
+        assert fig["stopped"] and fig["lock_events"] == 0 and not fig["pitch_over"]
+        ratio[name] = fig["distance_ratio"]
+        phase = np.asarray(rec.policy_f)
+        end = int(np.argmax(phase == TRACK))
+        assert phase[end] == TRACK
+        sp_end = float(np.asarray(rec.setpoint_f)[end])
+        if name == "evidence":
+            assert sp_end >= edge, (sp_end, edge)
+        else:
+            # the premise: the fit alone ends the search far below the peak
+            assert sp_end < 0.5 * edge, (sp_end, edge)
+    assert ratio["evidence"] < ratio["fit alone"] - 0.03, ratio
