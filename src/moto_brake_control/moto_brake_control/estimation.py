@@ -37,8 +37,8 @@ from .friction_estimator import (FO_JUMP, FO_MU, FO_RESIDUAL, FO_SAMPLES, FO_SLI
                                  FP_FZ_MIN, FP_R, FS_T,
                                  FrictionEstimate, FrictionEstimator, friction_estimate,
                                  friction_load, friction_restart, friction_step)
-from .setpoint_policy import (PS_PHASE, PS_RESTART_FIT, PS_JUMPS, PS_WAITING, TRACK, AutoSetpoint,
-                              policy_step)
+from .setpoint_policy import (PS_FIT_END, PS_PHASE, PS_RESTART_FIT, PS_JUMPS, PS_WAITING, TRACK,
+                              AutoSetpoint, policy_step)
 from .speed_estimator import SpeedEstimate, SpeedEstimator
 
 __all__ = [
@@ -58,8 +58,8 @@ ARM_SAMPLES = 300     # regression samples (0.3 s) before a search arms the jump
 DUMP_FACTOR = 0.8
 
 # wp: parameters of `wheel_step`; ws: its state; wo: its answer
-WP_AUTO, WP_V_MIN, WP_BOOST_STEP, WP_DUMP_SLIP = range(4)
-WP_SIZE = 4
+WP_AUTO, WP_V_MIN, WP_BOOST_STEP, WP_DUMP_SLIP, WP_PREFILL_FIT = range(5)
+WP_SIZE = 5
 WS_APPLYING, WS_DEEP, WS_SLIP_LP, WS_DEEP_N = range(4)
 WS_SIZE = 4
 # deep-slip dump: the slip low-passed over DEEP_FILTER samples (a tone ring counted over a
@@ -163,7 +163,11 @@ def wheel_step(fp, fs, bank, fo, pp, ps, wp, ws, w, valid, v_hat, a_hat, T_cmd_p
         # not waiting for the torque, and the tyre carries a few tens of N m, which the
         # boost overshoots within a few samples (the limit cycle it pumps locked the
         # rear at 3-8 m/s)
-        if ps[PS_JUMPS] != 0.0 or ps[PS_PHASE] == TRACK:
+        # with ``prefill_fit_end`` it also ends once the fit's own end test is met while
+        # the search's evidence test goes on: the pre-fill's overshoot past the young
+        # fit's target, pushed on through the longer search, locked light rears
+        if ps[PS_JUMPS] != 0.0 or ps[PS_PHASE] == TRACK \
+                or (wp[WP_PREFILL_FIT] != 0.0 and ps[PS_FIT_END] != 0.0):
             ws[WS_APPLYING] = 0.0
         elif active and slip < sp - PREFILL_BAND \
                 and not friction_load(fp, a_hat, pitch_acc) < fp[FP_FZ_MIN]:
@@ -182,7 +186,8 @@ class WheelEstimation:
         self.v_min = float(cutout_speed)
         self.boost_step = self.config.prefill_rate * float(dt)
         self.wp = np.array([1.0 if self.auto else 0.0, self.v_min, self.boost_step,
-                            self.config.dump_slip])
+                            self.config.dump_slip,
+                            1.0 if self.config.prefill_fit_end else 0.0])
         self.ws = np.zeros(WS_SIZE)
         self.wo = np.zeros(WO_SIZE)
         self.reset()

@@ -87,6 +87,9 @@ class EstimationConfig:
     search_slope: float = param(0.5, "auto: mu counts as no longer rising below this "
                                 "relative rise per unit of slip (window to window)",
                                 lo=0.0, hi=100.0)
+    search_hold: bool = param(False, "auto: with search_window, the search ramp waits while "
+                              "the slip runs ahead of lambda* (the first application's "
+                              "overshoot)")
     probe_slip: float = param(0.01, "auto: after the search, lambda* + probe_slip is tried "
                               "in every other window and the offset moves by it "
                               "(perturb and observe); 0 = off", lo=0.0, hi=0.2)
@@ -96,6 +99,9 @@ class EstimationConfig:
                               "moves the offset", lo=0.0, hi=1.0)
     prefill_rate: float = param(0.0, "auto: extra torque rate of the first application "
                                 "(brake apply); 0 = off", "N m/s", lo=0.0, hi=1e6)
+    prefill_fit_end: bool = param(False, "auto: the first application's pre-fill ends once "
+                                  "the fit's own end test is met, even while the search "
+                                  "goes on (search_window)")
     dump_slip: float = param(0.0, "auto: as the slip passes lambda* + dump_slip the torque is "
                              "cut to 0.8 r Fz mu (deep-slip dump); 0 = off", lo=0.0, hi=1.0)
     # -- rear-lift protection (lift_guard.py)

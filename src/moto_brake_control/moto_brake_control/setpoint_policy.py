@@ -58,18 +58,21 @@ PHASE_NAMES = ("SEARCH", "TRACK")
 
 # pp: parameters of `policy_step`
 (PP_SEARCH_START, PP_SEARCH_RATE, PP_DT, PP_SLIP_CAP, PP_CONFIRM, PP_TRACK_RATE,
- PP_RESTART, PP_PROBE_SLIP, PP_PROBE_N, PP_PROBE_GAIN, PP_SEARCH_N, PP_SEARCH_SLOPE) = range(12)
-PP_SIZE = 12
+ PP_RESTART, PP_PROBE_SLIP, PP_PROBE_N, PP_PROBE_GAIN, PP_SEARCH_N, PP_SEARCH_SLOPE,
+ PP_SEARCH_HOLD) = range(13)
+PP_SIZE = 13
 # ps: state; the probe's: PS_OFFSET learnt offset, PS_PROBING 1 in a window at
 # lambda* + probe_slip, PS_PN samples of the window, PS_PSUM / PS_PCNT the sum and count
 # of its measured mu after the settling, PS_MU_BASE the previous window's mean
 # the search's evidence (`search_evidence`): PS_FLAT 1 once the last comparison found mu
 # no longer rising with the slip, PS_EN / PS_EMU / PS_ESLIP the window's count and sums of
-# measured mu and slip, PS_EMU_REF / PS_ESLIP_REF the means of the window compared with
+# measured mu and slip, PS_EMU_REF / PS_ESLIP_REF the means of the window compared with;
+# PS_FIT_END 1 once the fit's own end test has been met in this search (with the
+# evidence test off the search ends there; on, the search may go on past it)
 (PS_PHASE, PS_SETPOINT, PS_JUMPS, PS_LOW, PS_WAITING, PS_RESTART_FIT, PS_SLIP_LP,
  PS_OFFSET, PS_PROBING, PS_PN, PS_PSUM, PS_PCNT, PS_MU_BASE, PS_FLAT, PS_EN, PS_EMU,
- PS_ESLIP, PS_EMU_REF, PS_ESLIP_REF) = range(19)
-PS_SIZE = 19
+ PS_ESLIP, PS_EMU_REF, PS_ESLIP_REF, PS_FIT_END) = range(20)
+PS_SIZE = 20
 # the first part of a probe window left out of its mean: the slip loop settling at the
 # new lambda* (actuator ~16 ms, tyre relaxation sigma/v ~10-30 ms)
 PROBE_SETTLE = 0.2
@@ -94,6 +97,7 @@ def policy_params(config: EstimationConfig, dt: float) -> np.ndarray:
     pp[PP_PROBE_N] = max(1, round(c.probe_time / dt))
     pp[PP_SEARCH_N] = round(c.search_window / dt)   # 0: no evidence test
     pp[PP_SEARCH_SLOPE] = c.search_slope
+    pp[PP_SEARCH_HOLD] = 1.0 if c.search_hold else 0.0
     return pp
 
 
@@ -113,7 +117,9 @@ def policy_reset(pp, ps):
 
 @njit
 def evidence_restart(ps):
-    """The search's evidence starts again: no window, no reference, mu not seen flat."""
+    """The search's evidence starts again: no window, no reference, mu not seen flat,
+    the fit's end test not met."""
+    ps[PS_FIT_END] = 0.0
     ps[PS_FLAT] = 0.0
     ps[PS_EN] = 0.0
     ps[PS_EMU] = 0.0
@@ -238,7 +244,13 @@ def policy_step(pp, ps, fo, active):
             ps[PS_LOW] = slip
             evidence_restart(ps)
         sp = ps[PS_SETPOINT]
-        if updated and ps[PS_LOW] <= sp:
+        # with the evidence test and ``search_hold`` on, the ramp also waits while the
+        # slip runs more than `SEARCH_LEAD` ahead of lambda* (the first application's
+        # overshoot): lambda* ramping on behind an overshooting slip reached it far past
+        # a low peak (snow, 0.06) while the evidence test left those windows out
+        ahead = pp[PP_SEARCH_N] > 0.0 and pp[PP_SEARCH_HOLD] != 0.0 \
+            and ps[PS_SLIP_LP] > sp + SEARCH_LEAD
+        if updated and ps[PS_LOW] <= sp and not ahead:
             # the ramp starts once the slip has come down to lambda* (after a jump it
             # sits high) and never runs more than `SEARCH_LEAD` ahead of the measured
             # slip (low-passed, `LEAD_FILTER`): the set-point must not be far past the
@@ -259,8 +271,10 @@ def policy_step(pp, ps, fo, active):
         # young fit's target and ended the search long before the peak of a flat curve
         if updated and math.isfinite(tgt) and ps[PS_SLIP_LP] >= tgt + pp[PP_CONFIRM] \
                 and sp >= tgt and fo[FO_SAMPLES] >= MIN_SAMPLES \
-                and ps[PS_LOW] <= tgt - pp[PP_CONFIRM] and flat:
-            ps[PS_PHASE] = TRACK
+                and ps[PS_LOW] <= tgt - pp[PP_CONFIRM]:
+            ps[PS_FIT_END] = 1.0
+            if flat:
+                ps[PS_PHASE] = TRACK
         return sp
     if pp[PP_PROBE_SLIP] > 0.0 and updated:
         probe_step(pp, ps, fo[FO_MU])

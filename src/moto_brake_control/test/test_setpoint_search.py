@@ -5,11 +5,12 @@ stand-in slip loop (the slip follows lambda*), no simulation."""
 import math
 
 import numpy as np
+import pytest
 
 from moto_brake_control.estimation_config import EstimationConfig
 from moto_brake_control.friction_estimator import (FO_MU, FO_SAMPLES, FO_SIZE, FO_SLIP,
                                                    FO_TARGET, FO_UPDATED)
-from moto_brake_control.setpoint_policy import (PS_ESLIP_REF, PS_FLAT, PS_PHASE,
+from moto_brake_control.setpoint_policy import (PS_ESLIP_REF, PS_FIT_END, PS_FLAT, PS_PHASE,
                                                 PS_SETPOINT, PS_SIZE, SEARCH, TRACK,
                                                 policy_params, policy_reset, policy_step)
 
@@ -34,11 +35,11 @@ def _edge(curve, q):
     return hi
 
 
-def _search(curve, target, window, bias=0.0, t_max=1.0, slip_of=None):
+def _search(curve, target, window, bias=0.0, t_max=1.0, slip_of=None, hold=False):
     """Run the policy with the slip at last sample's lambda* (or ``slip_of(k, sp)``), the
     measured mu the curve's plus ``bias`` and the fit's target fixed at ``target``;
     (lambda* where the search ended or None, pp, ps)."""
-    cfg = EstimationConfig(setpoint_policy="auto", search_window=window)
+    cfg = EstimationConfig(setpoint_policy="auto", search_window=window, search_hold=hold)
     pp = policy_params(cfg, DT)
     ps = np.zeros(PS_SIZE)
     policy_reset(pp, ps)
@@ -88,3 +89,24 @@ def test_without_a_window_the_fit_alone_ends_the_search_as_before():
     ended, _, ps = _search(COBBLE, 0.08, 0.0)
     assert ended is not None and ended < 0.5 * _edge(COBBLE, 0.97)
     assert ps[PS_FLAT] == 0.0
+
+
+def test_the_fits_end_test_is_kept_while_the_evidence_search_goes_on():
+    # the fit's end test met long before the peak; the search goes on, PS_FIT_END says so
+    ended, _, ps = _search(COBBLE, 0.08, 0.05, bias=0.05, t_max=0.1)
+    assert ended is None and ps[PS_PHASE] == SEARCH and ps[PS_FIT_END] == 1.0
+
+
+@pytest.mark.parametrize("hold", [True, False])
+def test_with_search_hold_the_ramp_waits_while_the_slip_runs_ahead(hold):
+    # the first application's overshoot from a slip at 0: the slip at 0.3 for 0.3 s; the
+    # fit's target out of reach (its end test not met); with search_hold lambda* waits
+    # near its start, without it lambda* ramps on behind the slip as before
+    def overshoot(k, sp):
+        return 0.0 if k < 5 else 0.3 if k < 300 else sp
+    _, pp, ps = _search(SNOW, 0.5, 0.05, t_max=0.3, slip_of=overshoot, hold=hold)
+    start = EstimationConfig().search_start
+    if hold:
+        assert ps[PS_SETPOINT] < start + 0.02, ps[PS_SETPOINT]
+    else:
+        assert ps[PS_SETPOINT] > 0.2, ps[PS_SETPOINT]

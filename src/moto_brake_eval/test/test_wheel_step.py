@@ -6,6 +6,7 @@ import pytest
 
 from moto_brake_control.estimation import WheelEstimation
 from moto_brake_control.estimation_config import EstimationConfig
+from moto_brake_control.setpoint_policy import PS_FIT_END, SEARCH
 from moto_brake_sim.params import load_vehicle
 
 V = 20.0      # m/s, the estimated vehicle speed in these tests
@@ -92,3 +93,19 @@ def test_deep_slip_dump_near_the_cutout_cuts_to_the_applied_torque():
     out = [wheel.step(v * (1.0 - s) / r, True, v, -5.0, 500.0, True, math.nan) for s in slips]
     cut = [o.torque_limit for o in out if math.isfinite(o.torque_limit)]
     assert cut and cut == pytest.approx([0.8 * 500.0] * len(cut), rel=1e-5)
+
+
+@pytest.mark.parametrize("fit_end", [True, False])
+def test_prefill_ends_at_the_fits_end_test_while_the_evidence_search_goes_on(fit_end):
+    """With the search's evidence test on, the search may go on past the fit's own end
+    test; with ``prefill_fit_end`` the pre-fill ends there (its overshoot, pushed on
+    through the longer search, locked light rears), without it only with the search."""
+    wheel, r = _wheel(search_window=0.05, prefill_fit_end=fit_end)
+    assert _steps(wheel, r, [0.0] * 5)[-1].torque_boost > 0.0
+    wheel.policy.ps[PS_FIT_END] = 1.0      # the fit's end test met, the evidence not yet
+    out = _steps(wheel, r, [0.0] * 5)
+    assert wheel.policy.phase == SEARCH
+    if fit_end:
+        assert not wheel.applying and all(o.torque_boost == 0.0 for o in out)
+    else:
+        assert wheel.applying and all(o.torque_boost > 0.0 for o in out)
