@@ -111,6 +111,19 @@ def render(reports: dict[str, dict], when: str, machine: str) -> str:
     return "\n".join(lines)
 
 
+def cpu_model() -> str:
+    """``, <model name>`` from /proc/cpuinfo ('' where it has none): the same code runs
+    at very different speeds on different CPUs, so the page names the one it ran on."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name" and value.strip():
+                return f", {value.strip()}"
+    except OSError:
+        pass
+    return ""
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -133,7 +146,8 @@ def main(argv: list[str] | None = None) -> int:
         reports[name] = json.loads(path.read_text())
     when = datetime.datetime.fromtimestamp(
         min(p.stat().st_mtime for p in source.glob("*.json"))).strftime("%Y-%m-%d %H:%M")
-    machine = f"{os.cpu_count()} CPUs ({platform.machine()}), Python {platform.python_version()}"
+    machine = (f"{os.cpu_count()} CPUs ({platform.machine()}{cpu_model()}), "
+               f"Python {platform.python_version()}")
     args.out.write_text(render(reports, when, machine))
     print(f"wrote {args.out}")
     return 0
