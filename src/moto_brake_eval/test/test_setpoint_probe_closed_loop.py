@@ -8,51 +8,23 @@ mu reaches 97 % of its peak (docs/control.md, Limits). The perturb-and-observe p
 judges lambda* by the friction it actually gets (a window's mean measured mu) and takes
 lambda* into the band where mu is within 3 % of the peak, and the stop is shorter.
 """
-import dataclasses
-import math
 
 import numpy as np
 import pytest
 
 from moto_brake_control.config import load_controller_config
 from moto_brake_control.estimation_config import EstimationConfig
-from moto_brake_eval.closed_loop import nominal_vehicle, run_offline
+from moto_brake_eval.closed_loop import run_offline
 from moto_brake_eval.metrics import evaluate
-from moto_brake_sim.scenario import load_scenario
+from moto_brake_sim.params import load_roads
+from slow_actuator_utils import slow_actuator_stop
 
-# snow (config/roads.yaml), Burckhardt (24)
-SNOW = (0.1946, 94.129, 0.0646)
-
-
-def _mu(lam):
-    t1, t2, t3 = SNOW
-    return t1 * (1.0 - math.exp(-t2 * lam)) - t3 * lam
-
-
-def _band(q):
-    """The slips on either side of snow's peak where mu is ``q`` of the peak."""
-    t1, t2, t3 = SNOW
-    peak = math.log(t1 * t2 / t3) / t2
-    goal = q * _mu(peak)
-
-    def root(lo, hi, rising):
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            if (_mu(mid) >= goal) == rising:
-                hi = mid
-            else:
-                lo = mid
-        return 0.5 * (lo + hi)
-    return root(0.0, peak, True), root(peak, 1.0, False)
+SNOW = load_roads()["snow"]
 
 
 @pytest.mark.parametrize("seed", [1, 2])
 def test_probe_takes_a_noisy_snow_stop_with_a_slow_actuator_to_the_peak(seed):
-    base = load_scenario("emergency_snow")
-    scenario = base.replace(sensors=dataclasses.replace(
-        base.sensors, seed=seed, noise={"w_f": 0.35, "w_r": 0.35, "v": 0.0}))
-    vehicle = dataclasses.replace(nominal_vehicle(), actuator_bandwidth_hz=7.5,
-                                  actuator_delay_s=0.003)
+    scenario, vehicle = slow_actuator_stop("emergency_snow", seed, 0.35, 7.5, 0.003)
     cfg = load_controller_config("abs")
     # the search's lower end at the estimator's default: the shipped (tuned) search_start
     # is above snow's 97 % band edge and would floor lambda* there, hiding the fit's bias
@@ -60,7 +32,7 @@ def test_probe_takes_a_noisy_snow_stop_with_a_slow_actuator_to_the_peak(seed):
     cfg = cfg.replace(estimation=cfg.estimation.replace(
         search_start=EstimationConfig().search_start))
     off = cfg.replace(estimation=cfg.estimation.replace(probe_slip=0.0))
-    lo, hi = _band(0.97)
+    lo, hi = SNOW.share_band(0.97)
     ratio = {}
     for name, c in (("probe", cfg), ("off", off)):
         rec = run_offline(scenario, c, vehicle=vehicle)

@@ -8,48 +8,26 @@ creeps up at the tracking rate. With the evidence test (`search_window`) the sea
 only once the measured mu, averaged over windows, has stopped rising with the slip:
 it ends near the peak and the stop is shorter (docs/control.md, "The auto set-point").
 """
-import dataclasses
-import math
 
 import numpy as np
 import pytest
 
 from moto_brake_control.config import load_controller_config
 from moto_brake_control.setpoint_policy import TRACK
-from moto_brake_eval.closed_loop import nominal_vehicle, run_offline
+from moto_brake_eval.closed_loop import run_offline
 from moto_brake_eval.metrics import evaluate
-from moto_brake_sim.scenario import load_scenario
+from moto_brake_sim.params import load_roads
+from slow_actuator_utils import slow_actuator_stop
 
-# dry cobblestone (config/roads.yaml), Burckhardt (24)
-COBBLE = (1.3713, 6.4565, 0.6691)
-
-
-def _mu(lam):
-    t1, t2, t3 = COBBLE
-    return t1 * (1.0 - math.exp(-t2 * lam)) - t3 * lam
-
-
-def _rising_edge(q):
-    """The slip below the peak where mu is ``q`` of the peak."""
-    t1, t2, t3 = COBBLE
-    peak = math.log(t1 * t2 / t3) / t2
-    lo, hi = 0.0, peak
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (lo, mid) if _mu(mid) >= q * _mu(peak) else (mid, hi)
-    return hi
+COBBLE = load_roads()["dry_cobblestone"]
 
 
 @pytest.mark.parametrize("seed", [1, 2])
 def test_search_on_a_flat_curve_with_a_slow_actuator_ends_near_the_peak(seed):
-    base = load_scenario("emergency_dry_cobblestone")
-    scenario = base.replace(sensors=dataclasses.replace(
-        base.sensors, seed=seed, noise={"w_f": 0.2, "w_r": 0.2, "v": 0.0}))
-    vehicle = dataclasses.replace(nominal_vehicle(), actuator_bandwidth_hz=7.0,
-                                  actuator_delay_s=0.004)
+    scenario, vehicle = slow_actuator_stop("emergency_dry_cobblestone", seed, 0.2, 7.0, 0.004)
     off = load_controller_config("abs")   # ships with the evidence test off (Limits)
     cfg = off.replace(estimation=off.estimation.replace(search_window=0.05))
-    edge = _rising_edge(0.97)
+    edge, _ = COBBLE.share_band(0.97)
     ratio = {}
     for name, c in (("evidence", cfg), ("fit alone", off)):
         rec = run_offline(scenario, c, vehicle=vehicle)

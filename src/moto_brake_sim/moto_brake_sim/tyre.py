@@ -56,6 +56,23 @@ class BurckhardtRoad:
     def peak_mu(self) -> float:
         return self.mu(self.peak_slip)
 
+    def share_band(self, share: float) -> tuple[float, float]:
+        """The slips on either side of the peak where mu is ``share`` of :attr:`peak_mu`
+        (bisection on the rising and the falling side; the falling edge is 1 where mu stays
+        above it up to full lock)."""
+        peak, goal = self.peak_slip, share * self.peak_mu
+
+        def edge(lo: float, hi: float, rising: bool) -> float:
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                if (self.mu(mid) >= goal) == rising:
+                    hi = mid
+                else:
+                    lo = mid
+            return 0.5 * (lo + hi)
+        falling = 1.0 if self.mu(1.0) >= goal else edge(peak, 1.0, False)
+        return edge(0.0, peak, True), falling
+
     # share of the friction supremum that defines the set-point `peak` on a road whose curve
     # has no interior maximum (the same 99 % the friction estimator's target slip uses)
     PLATEAU_SHARE = 0.99

@@ -42,6 +42,16 @@ def test_road_peaks_match_design_table(roads, name, slip, mu):
     assert r.dmu(r.peak_slip) == pytest.approx(0.0, abs=1e-9)
 
 
+@pytest.mark.parametrize("name", ["dry_asphalt", "dry_cobblestone", "snow"])
+def test_share_band_brackets_the_peak_where_mu_is_that_share(roads, name):
+    r = roads[name]
+    rising, falling = r.share_band(0.97)
+    assert rising < r.peak_slip < falling
+    for edge in (rising, falling):
+        assert r.mu(edge) == pytest.approx(0.97 * r.peak_mu, abs=1e-12)
+    assert r.share_band(1.0) == pytest.approx((r.peak_slip, r.peak_slip), abs=1e-6)
+
+
 def test_ice_has_no_peak_and_mu_is_odd(roads):
     ice = roads["ice"]
     assert ice.peak_slip == 1.0 and ice.peak_mu == pytest.approx(0.05, abs=1e-6)
