@@ -104,6 +104,7 @@ class BrakeHarness:
         rclpy.init(context=context)
         executor = EventsExecutor(context=context)
         nodes: list = []
+        observer = None
         try:
             for spec in controllers:
                 if callable(spec):
@@ -135,7 +136,13 @@ class BrakeHarness:
         finally:
             group.stop_all()
             executor.shutdown(timeout_sec=1.0)
+            # the next test of this process can lease the same domain: this run's
+            # participant must be gone, or its TRANSIENT_LOCAL status (FINISHED) reaches
+            # the next run's observer before that run has started
+            for n in (*nodes, *(() if observer is None else (observer.node,))):
+                n.destroy_node()
             context.try_shutdown()
+            context.destroy()
 
     def _run(self, executor, nodes, observer, group, scenario, wheels, timeout) -> RunResult:
         from std_srvs.srv import Trigger
