@@ -15,8 +15,8 @@ from .kernel import FAULT_INVALID
 
 SETPOINT_MIN, SETPOINT_MAX = 0.0, 1.0   # [SETPOINT_MIN, SETPOINT_MAX): a slip
 # SlipControllerState.fault_flags bits beside the law's (kernel.FAULT_*): a refused
-# set-point, messages refused since the previous state
-FAULT_SETPOINT, FAULT_REJECTED = 16, 32
+# set-point, messages refused since the previous state, answers too late for the actuator
+FAULT_SETPOINT, FAULT_REJECTED, FAULT_LATE = 16, 32, 64
 
 
 def setpoint_refusal(slip: float) -> str:

@@ -71,12 +71,14 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+from moto_brake_ros.qos import CONTROL_DEPTH
+
 # 2^53: sample indices above it are not even exact as floats (t = k dt); at 1 kHz it is
 # 285 000 years of samples
 MAX_SAMPLE = 2**53
-# DDS keeps at most a few hundred samples of a topic for a slow reader (moto_brake_ros.qos:
-# KEEP_LAST 500): a message further behind than this is no late message of the same run
-RESYNC_GAP = 5000
+# DDS keeps at most this many samples of a topic for a slow reader (moto_brake_ros.qos:
+# KEEP_LAST 5000): a message further behind than this is no late message of the same run
+RESYNC_GAP = CONTROL_DEPTH
 
 
 def _same(a: float, b: float) -> bool:
@@ -118,7 +120,13 @@ class ControllerInput:
 class SampleAssembler:
     """Pairs wheel speed and vehicle speed of one sample index with its set-point span."""
 
-    MAX_PENDING = 64  # samples kept while waiting for their partners (~64 ms at 1 kHz)
+    # Samples kept while waiting for their partners: as many as a topic keeps for a slow
+    # reader. A controller that was stopped or starved gets its backlog topic by topic (one
+    # topic's queued samples, then the next one's); with room for only 64 the wheel speeds
+    # of a 0.4 s backlog pushed each other out before their IMU samples came, those samples
+    # were never answered, and the speed estimate, dead reckoning, lost their 0.4 s of
+    # deceleration for the rest of the stop.
+    MAX_PENDING = CONTROL_DEPTH
     MAX_SPANS = 64    # set-point spans kept (a per-sample sender fills one per sample)
 
     def __init__(self, sync_setpoint: bool, default_setpoint: float = 0.0,
@@ -206,7 +214,9 @@ class SampleAssembler:
         slot = self._pending.get(sample)
         if slot is None:
             if len(self._pending) >= self.MAX_PENDING:
-                del self._pending[min(self._pending)]
+                # the oldest slot made (a dict keeps its insertion order): O(1), so a flood
+                # of samples that never complete costs no more than any other message
+                del self._pending[next(iter(self._pending))]
             # [stamp_ns, wheel_speed, wheel_valid, vehicle_speed, vehicle_valid,
             #  other_wheel_speed, other_valid, imu]
             slot = self._pending[sample] = [0, None, True, None, True, math.nan, False, None]

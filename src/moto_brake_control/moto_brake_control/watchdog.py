@@ -48,3 +48,46 @@ class SampleWatchdog:
         if periods > 0:
             self._failsafe_until = previous + int(periods * self.dt * 1e9)
         return max(periods, 0)
+
+
+@dataclass
+class LateAnswers:
+    """Realtime: have this controller's answers come too late for the actuator to apply?
+
+    The actuator applies a command only while it answers a sample at most ``timeout`` of
+    plant time old (:mod:`moto_brake_ros.actuator`); otherwise it releases. A controller
+    that was descheduled or stopped works through its queued samples afterwards, and the
+    slip of those samples is the released wheel's: the law's torque integrator winds up on
+    commands that were never applied, and the first command that is in time again carries
+    it (on ice, 1450-1800 N m after a 250 ms stall at the start of a run on a busy core,
+    and the wheel locked).
+
+    ``released(sample, now_ns)`` before each answer (steady clock): sample k is published
+    at ``p0 + k dt`` plus the simulator's own slips, so ``D = now - k dt`` is the answer's
+    lateness up to a constant, and it only falls when samples are answered faster than they
+    are produced, i.e. when a backlog is worked off (a slip of the simulator raises it). A
+    fall of more than ``timeout`` below its highest value since the last release proves the
+    answer at that highest value was at least ``timeout`` late: the actuator had released,
+    and True says so (the caller cuts the integrator to the fallback torque). A lower bound
+    on the lateness, so it never fires on answers that were applied; during a long backlog
+    it fires every ``timeout`` of it, so what winds up between two releases is at most
+    ``timeout`` of the law's torque rate. Lockstep has no such timeout: never call it
+    there (the offline loop's numbers would change)."""
+
+    timeout: float  # [s] the actuator's command timeout
+    dt: float       # control period [s]
+    _highest: float | None = None  # the highest D [s] since the last release
+
+    def released(self, sample: int, now_ns: int) -> bool:
+        late = now_ns * 1e-9 - sample * self.dt
+        if self._highest is None or late > self._highest:
+            self._highest = late
+            return False
+        if self._highest - late > self.timeout:
+            self._highest = late
+            return True
+        return False
+
+    def reset(self) -> None:
+        """A new run (its sample 0 is published at another time)."""
+        self._highest = None

@@ -201,9 +201,9 @@ def _spy_publications(ctrl):
     """Every (sample, torque, mode, extra flags) the node publishes from now on."""
     published, publish = [], ctrl._publish
 
-    def spy(sample, stamp_ns, out, extra_flags):
+    def spy(sample, stamp_ns, out, extra_flags, node_flags=0):
         published.append((sample, out.torque, out.mode, extra_flags))
-        publish(sample, stamp_ns, out, extra_flags)
+        return publish(sample, stamp_ns, out, extra_flags, node_flags)
 
     ctrl._publish = spy
     return published
@@ -239,3 +239,50 @@ def test_a_stale_run_ramps_down_then_goes_silent(driver):
     for _ in range(3):
         driver.ctrl._watchdog()
     assert len(published) == n
+
+
+def _backlog_torques(driver, monkeypatch, mode, samples=300):
+    """The simulator's status says ``mode``; then ``samples`` samples of a free-rolling wheel
+    (slip 0, below the set-point: the law ramps its torque up) answered all at one instant of
+    the steady clock, as a controller resumed after a stop works off its queue. The states'
+    (torque, FAULT_LATE) per sample."""
+    from types import SimpleNamespace
+
+    from moto_brake_msgs.msg import SimulatorStatus
+    from moto_brake_control.nodes import slip_controller
+    from moto_brake_ros.qos import status_qos
+
+    status = driver.node.create_publisher(SimulatorStatus, "/moto/status", status_qos())
+    status.publish(SimulatorStatus(mode=mode, state=SimulatorStatus.STATE_RUNNING))
+    realtime = mode == SimulatorStatus.MODE_REALTIME
+    spin_until(driver.executor, lambda: driver.ctrl._realtime == realtime
+               and driver.ctrl.watchdog.lockstep != realtime, 5, "the status")
+    now = SimpleNamespace(monotonic_ns=lambda: 5_000_000_000)
+    monkeypatch.setattr(slip_controller, "time", now)
+    states = [driver.send(slip=0.0) for _ in range(samples)]
+    return [(s.torque, bool(s.fault_flags & SlipControllerState.FAULT_LATE)) for s in states]
+
+
+def test_a_backlog_worked_off_in_realtime_does_not_wind_the_torque_up(driver, monkeypatch):
+    """Answered 300 samples late at most, each later than the actuator's 20 ms: the
+    actuator released them all, and the law's integrator is cut to that release for every
+    20 ms of the backlog instead of ramping on slips the released wheel made."""
+    from moto_brake_msgs.msg import SimulatorStatus
+
+    got = _backlog_torques(driver, monkeypatch, SimulatorStatus.MODE_REALTIME)
+    cut = [k for k, (_, late) in enumerate(got) if late]
+    # every 20 ms of backlog (21 samples; 20 where k dt rounds past the timeout)
+    assert cut[0] == 21 and all(b - a in (20, 21) for a, b in zip(cut, cut[1:])), cut
+    assert len(cut) >= 300 // 21
+    highest = max(torque for torque, _ in got)
+    assert highest <= max(torque for torque, _ in got[:21]) + 1e-9
+
+
+def test_the_same_backlog_in_lockstep_is_answered_as_offline(driver, monkeypatch):
+    """Lockstep has no command timeout: the same samples ramp the torque as the offline
+    loop does (no cut, no flag), far above what the realtime backlog kept."""
+    from moto_brake_msgs.msg import SimulatorStatus
+
+    got = _backlog_torques(driver, monkeypatch, SimulatorStatus.MODE_LOCKSTEP)
+    assert not any(late for _, late in got)
+    assert got[-1][0] > 5.0 * max(torque for torque, _ in got[:21])

@@ -34,10 +34,12 @@ def test_the_rider_demand_is_a_torque_or_none():
 
 
 def test_state_flags_as_the_message_declares_them():
-    from moto_brake_control.input_check import FAULT_REJECTED, FAULT_SETPOINT, state_flags
+    from moto_brake_control.input_check import (FAULT_LATE, FAULT_REJECTED, FAULT_SETPOINT,
+                                                state_flags)
     from moto_brake_control.kernel import FAULT_INVALID, FAULT_NAN, FAULT_STALE
     from moto_brake_msgs.msg import SlipControllerState as S
-    assert (FAULT_SETPOINT, FAULT_REJECTED) == (S.FAULT_SETPOINT, S.FAULT_REJECTED)
+    assert (FAULT_SETPOINT, FAULT_REJECTED, FAULT_LATE) == \
+        (S.FAULT_SETPOINT, S.FAULT_REJECTED, S.FAULT_LATE)
     assert state_flags(FAULT_NAN, 0, False, False) == FAULT_NAN
     # the watchdog's stale fail-safe replaces the law's "invalid" (its own fail-safe input)
     assert state_flags(FAULT_INVALID | FAULT_NAN, FAULT_STALE, False, False) == \

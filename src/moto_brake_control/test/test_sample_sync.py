@@ -38,9 +38,20 @@ def test_latest_setpoint_is_used_without_sync():
 
 def test_pending_samples_are_bounded():
     sync = SampleAssembler(sync_setpoint=True)
-    for k in range(10 * SampleAssembler.MAX_PENDING):
+    for k in range(3 * SampleAssembler.MAX_PENDING):
         sync.wheel(k, 0, 1.0, True)
     assert len(sync._pending) <= SampleAssembler.MAX_PENDING
+
+
+def test_a_backlog_that_comes_topic_by_topic_is_answered_sample_by_sample():
+    """A controller resumed after a 1 s stop gets its queue one topic after the other:
+    every wheel speed first, then every IMU sample. Each sample is still answered, in
+    order (the speed estimate integrates every one of them)."""
+    sync = SampleAssembler(sync_setpoint=False, needs_vehicle=False, needs_imu=True)
+    queued = range(1000)
+    assert all(sync.wheel(k, k, 1.0, True, 1.0, True) is None for k in queued)
+    answered = [sync.imu(k, (0.0, -9.81, 0.0, True)) for k in queued]
+    assert [a.sample for a in answered] == list(queued)
 
 
 @pytest.mark.parametrize("constant", [False, True])

@@ -1,6 +1,6 @@
 """The controller's sample watchdog: steady-clock liveness, fail-safe only where plant time
 passes without the controller (realtime), never in lockstep."""
-from moto_brake_control.watchdog import SampleWatchdog
+from moto_brake_control.watchdog import LateAnswers, SampleWatchdog
 
 MS = 1_000_000
 
@@ -25,3 +25,43 @@ def test_lockstep_silence_is_reported_never_acted_on():
     assert dog.silent
     dog.lockstep = False  # the simulator said realtime after all
     assert dog.look(510 * MS, samples=3) > 0
+
+
+def _answer_times(samples, start_ms, per_sample_ms):
+    """(sample, steady time [ns]) of answers given every ``per_sample_ms`` from ``start_ms``."""
+    return [(k, int((start_ms + i * per_sample_ms) * MS)) for i, k in enumerate(samples)]
+
+
+def test_answers_in_time_never_release_whatever_their_jitter_or_the_simulators_slips():
+    late = LateAnswers(timeout=0.02, dt=0.001)
+    jitter = [0.0, 0.9, 0.1, 0.7, 0.0, 0.95]
+    on_time = [(k, int((5000 + k + jitter[k % 6]) * MS)) for k in range(2000)]
+    # the simulator stalls 300 ms at sample 2000 and slips its schedule: later samples come
+    # 300 ms later than k dt says, and are answered at once
+    slipped = [(k, int((5300 + k) * MS)) for k in range(2000, 4000)]
+    assert not any(late.released(k, t) for k, t in on_time + slipped)
+
+
+def test_a_backlog_worked_off_releases_once_per_timeout_of_it_and_not_after():
+    """A controller stalled 250 ms from the start of a run, then answering the queue at
+    0.05 ms a sample: each answer of the queue was later than the actuator takes, and the
+    detector says so once for every 20 ms it catches up (what can wind up between two
+    releases is 20 ms of the law's torque rate); once it is in time again, never."""
+    late = LateAnswers(timeout=0.02, dt=0.001)
+    queue = _answer_times(range(0, 263), 250.0, 0.05)   # caught up at about sample 263
+    in_time = _answer_times(range(263, 1000), 263.2, 1.0)
+    released = [k for k, t in queue if late.released(k, t)]
+    assert len(released) == 250 // 21 and released[0] == 22
+    assert all(b - a == 22 for a, b in zip(released, released[1:])), released
+    assert not any(late.released(k, t) for k, t in in_time)
+
+
+def test_a_stall_mid_run_releases_when_its_queue_is_answered_and_reset_forgets_the_run():
+    late = LateAnswers(timeout=0.02, dt=0.001)
+    before = _answer_times(range(0, 500), 1000.0, 1.0)
+    # SIGSTOP for 100 ms after sample 499: samples 500..599 queued, answered at 0.02 ms each
+    queue = _answer_times(range(500, 605), 1600.0, 0.02)
+    assert not any(late.released(k, t) for k, t in before)
+    assert [k for k, t in queue if late.released(k, t)][:1] == [521]
+    late.reset()  # a new run: its sample 0 comes at a new time
+    assert not any(late.released(k, t) for k, t in _answer_times(range(0, 100), 9000.0, 1.0))

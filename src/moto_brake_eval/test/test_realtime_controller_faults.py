@@ -1,10 +1,11 @@
 """Realtime, separate processes: a controller that stops (SIGSTOP) or dies (SIGKILL) mid-run
 never has its last torque held into a lock. The simulator's actuator watchdog
 (moto_brake_sim.pacing.CommandTimeout) releases once the command is older than
-command_timeout, counts it in the status, and a resumed controller takes over again.
-(A controller resumed after 0.5 s works through its queued samples and can come back with
-a wound-up torque: that is the controller's backlog, not a held command; see
-docs/ros-interface.md, "Faults".)"""
+command_timeout, counts it in the status, and a resumed controller takes over again. (It
+works through its queued samples, whose slip the released wheel shaped, knowing its answers
+to them came too late to be applied, so its torque integrator does not wind up on them:
+moto_brake_control.watchdog.LateAnswers, tested in test_controller_node.py; what it does
+afterwards is fs_sosm in realtime on a busy machine, not the fault's.)"""
 import signal
 
 import pytest
@@ -81,8 +82,7 @@ def test_a_stopped_or_dead_controller_is_released_not_held_into_a_lock(
     status, collector, at, end = _run_with_fault(rclpy_context, processes, scenario, fault)
     # the fallback came, was counted, and the held command never locked the wheel
     assert status.fallback_front > 0, status
-    # no lock while the controller was stopped or after it died (the held command);
-    # what a resumed controller does with its backlog is its own (docs/ros-interface.md)
+    # no lock while the controller was stopped or after it died (the held command)
     held = [m for m in collector.truth if at < m.sample <= end and m.speed > 2.0]
     assert held and not any(m.front_locked for m in held), \
         [m.sample for m in held if m.front_locked][:10]

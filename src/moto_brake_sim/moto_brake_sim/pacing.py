@@ -49,6 +49,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+# the actuator's fallback torque (release), shared with the controllers
+from moto_brake_ros.actuator import FALLBACK
+
 
 @dataclass
 class RealtimePacing:
@@ -83,7 +86,6 @@ class RealtimePacing:
         return late
 
 
-FALLBACK = 0.0  # N m: the actuator's fallback, release (no rider demand in the scenarios)
 # wall seconds between the sends of sample 0 once it goes out again (lockstep): short
 # against answer_timeout
 START_RESEND_PERIOD = 0.1

@@ -84,11 +84,13 @@ from moto_brake_control.node_estimation import (ESTIMATE_FIELDS, SPEED_SOURCES,
                                                  NodeEstimation, estimate_fields,
                                                  estimation_parameter_specs, no_estimate,
                                                  runs_estimation, vehicle_from_parameters)
-from moto_brake_control.input_check import SetpointGate, rider_demand, rider_for, state_flags
+from moto_brake_control.input_check import (FAULT_LATE, SetpointGate, rider_demand,
+                                            rider_for, state_flags)
 from moto_brake_control.sample_sync import Repeat, SampleAssembler
 from moto_brake_control.replay import config_document
-from moto_brake_control.watchdog import SampleWatchdog
+from moto_brake_control.watchdog import LateAnswers, SampleWatchdog
 from moto_brake_ros import imu, scheduling
+from moto_brake_ros.actuator import COMMAND_TIMEOUT, FALLBACK
 from moto_brake_ros.frames import wheel_frame
 from moto_brake_ros.parameters import accept_integers, declare, descriptor, make_descriptor
 from moto_brake_ros.intra import IntraProcess, Refusals, make_publisher, make_subscription
@@ -158,6 +160,10 @@ class SlipControllerNode(Node):
             read_only=True))
         self.stale_timeout = declare(self, "stale_timeout", 0.05, make_descriptor(
             "age [s] of the last complete sample that trips the watchdog", 1e-3, 10.0))
+        self.command_timeout = declare(self, "command_timeout", COMMAND_TIMEOUT, make_descriptor(
+            "realtime: the actuator's command timeout [s] (the simulator's): an answer "
+            "later than it was not applied, and the law's torque integrator is cut to the "
+            "actuator's fallback", 1e-4, 10.0, read_only=True))
 
         self.realtime = scheduling.declare(self)
         self.speed_source = self._declare_str(
@@ -267,6 +273,10 @@ class SlipControllerNode(Node):
         self._estimate = no_estimate(self.speed_source)
         self._samples = 0  # complete samples answered; the watchdog dates them
         self.watchdog = SampleWatchdog(self.stale_timeout, self.core.dt)
+        # realtime only (the status says so): answers too late for the actuator
+        self._late = LateAnswers(self.command_timeout, self.core.dt)
+        self._realtime = False
+        self.late_releases = 0  # times the integrator was cut for that
         self._silence_reported = False
         # A steady timer on the steady clock: it costs nothing per sample and runs when
         # sim time stands still.
@@ -344,11 +354,12 @@ class SlipControllerNode(Node):
             return
         self._last_input = ready
         self._samples += 1
+        late = self._released_if_late(ready.sample)
         if self.estimation is None:
             out = self.core.step(ready.wheel_speed, ready.vehicle_speed, ready.slip_setpoint,
                                  ready.valid, rider_for(self.rider, ready.rider))
             self._last_mode = out.mode
-            self._answer = self._publish(ready.sample, ready.stamp_ns, out, 0)
+            self._answer = self._publish(ready.sample, ready.stamp_ns, out, 0, late)
             return
         est = self.estimation.step(self.core, ready.wheel_speed, ready.wheel_valid,
                                    ready.other_wheel_speed, ready.other_valid, ready.imu,
@@ -358,7 +369,22 @@ class SlipControllerNode(Node):
         ready.vehicle_speed, ready.slip_setpoint = est.vehicle_speed, est.wheel.setpoint
         self._estimate = estimate_fields(self.speed_source, est)
         self._last_mode = est.output.mode
-        self._answer = self._publish(ready.sample, ready.stamp_ns, est.output, 0)
+        self._answer = self._publish(ready.sample, ready.stamp_ns, est.output, 0, late)
+
+    def _released_if_late(self, sample: int) -> int:
+        """Realtime: cut the law's torque integrator to the actuator's fallback once this
+        controller's answers are known to have come too late to be applied (a backlog
+        worked off: :class:`~moto_brake_control.watchdog.LateAnswers`); FAULT_LATE for
+        this sample's state if so."""
+        if not (self._realtime and self._late.released(sample, time.monotonic_ns())):
+            return 0
+        self.core.T = min(self.core.T, FALLBACK)
+        self.late_releases += 1
+        self.get_logger().warning(
+            f"answers more than {self.command_timeout:g} s late (a backlog worked off): "
+            "the actuator had released them; the torque integrator is cut to "
+            f"{FALLBACK:g} N m ({self.late_releases} so far)", throttle_duration_sec=1.0)
+        return FAULT_LATE
 
     def _on_rider(self, msg) -> None:
         self.rider = rider_demand(msg.data)
@@ -381,6 +407,7 @@ class SlipControllerNode(Node):
             self.estimation.reset()
             self._estimate = no_estimate(self.speed_source)
         self._last_input = None
+        self._late.reset()
 
     def _on_status(self, data: bytes) -> None:
         from rclpy.serialization import deserialize_message
@@ -391,6 +418,7 @@ class SlipControllerNode(Node):
             self._reject(f"SimulatorStatus: {len(data)} bytes that do not deserialize ({exc})")
             return
         self.watchdog.lockstep = status.mode == SimulatorStatus.MODE_LOCKSTEP
+        self._realtime = status.mode == SimulatorStatus.MODE_REALTIME
 
     def _watchdog(self) -> None:
         last = self._last_input
@@ -420,15 +448,17 @@ class SlipControllerNode(Node):
         if out.torque == 0.0:
             self._last_input = None  # ramped down: silent until the next sample
 
-    def _publish(self, sample: int, stamp_ns: int, out, extra_flags: int) -> tuple:
-        """Publish the command and the state of ``sample``; returns the command's tuple."""
+    def _publish(self, sample: int, stamp_ns: int, out, extra_flags: int,
+                 node_flags: int = 0) -> tuple:
+        """Publish the command and the state of ``sample``; returns the command's tuple.
+        ``extra_flags``: the watchdog's (FAULT_STALE); ``node_flags``: more bits (FAULT_LATE)."""
         sec, nanosec = divmod(stamp_ns, 1_000_000_000)
         command = (sec, nanosec, self.frame_id, sample, self.wheel_code, out.torque,
                    out.mode)  # COMMAND_FIELDS
         self.cmd_pub.publish_values(command)
         rejected = self._reject.count + self.sync.rejected
         flags = state_flags(out.fault_flags, extra_flags, self.setpoints.flagged,
-                            rejected != self._rejected_published)
+                            rejected != self._rejected_published) | node_flags
         self._rejected_published = rejected
         self.state_pub.publish_values((  # STATE_FIELDS
             sec, nanosec, self.frame_id, sample, self.wheel_code, self.controller_code, out.phase,

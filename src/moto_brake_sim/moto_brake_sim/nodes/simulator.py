@@ -63,6 +63,7 @@ from std_srvs.srv import Trigger
 from moto_brake_msgs.msg import (BrakeTorqueCommand, ObserverProgress, SimulatorStatus,
                                  SlipSetpoint, VehicleSpeed, VehicleState, WheelSpeeds)
 from moto_brake_ros import imu, scheduling
+from moto_brake_ros.actuator import COMMAND_TIMEOUT
 from moto_brake_ros.frames import BASE_FRAME, wheel_frame
 from moto_brake_ros.parameters import declare, make_descriptor
 from moto_brake_ros.intra import (CountedPublisher, IntraProcess, Refusals, make_publisher,
@@ -113,7 +114,7 @@ class SimulatorNode(Node):
                                    "set-points (false: somebody else does)")
         self.answer_timeout = p("answer_timeout", 2.0, "lockstep: wall seconds to wait for an "
                                 "answer before the last command is held", lo=0.0, hi=3600.0)
-        self.command_timeout = p("command_timeout", 0.02, "realtime: plant seconds after "
+        self.command_timeout = p("command_timeout", COMMAND_TIMEOUT, "realtime: plant seconds after "
                                  "which a wheel's latest command is too old to apply: the "
                                  "actuator releases until a fresh one comes", lo=1e-4, hi=10.0)
         self.max_misses = p("max_misses", 25, "lockstep: misses in a row of one controller "
