@@ -14,7 +14,7 @@ import sys
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
 from moto_brake_msgs.msg import BrakeTorqueCommand, SlipSetpoint, VehicleSpeed, WheelSpeeds
@@ -44,7 +44,12 @@ class PiSlipControllerNode(Node):
         self.vehicle_speeds: dict[int, float] = {}
         self.wheel_speeds: dict[int, tuple] = {}
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub = self.create_publisher(BrakeTorqueCommand, f"brake_torque/{self.wheel}", qos)
+        # TRANSIENT_LOCAL: a recorder or the test harness whose reader this writer matches
+        # only after the run began (DDS matches the two ends on their own) still gets the
+        # first commands
+        kept = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.pub = self.create_publisher(BrakeTorqueCommand, f"brake_torque/{self.wheel}", kept)
         self.create_subscription(WheelSpeeds, "wheel_speeds", self.on_wheel_speeds, qos)
         self.create_subscription(VehicleSpeed, "vehicle_speed", self.on_vehicle_speed, qos)
         self.create_subscription(SlipSetpoint, f"slip_setpoint/{self.wheel}",

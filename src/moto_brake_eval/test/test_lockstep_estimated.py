@@ -70,7 +70,7 @@ def test_launched_abs_run_bag_carries_the_estimation(tmp_path, name, source):
     """Separate processes + recorder: the bag holds the IMU, and its evaluation gives the
     offline run's figures, the speed-estimate error included (measured speed: the
     simulator is told to wait for the controllers' IMU subscriptions too)."""
-    from moto_brake_eval.bag.reader import bag_info
+    from moto_brake_eval.bag.reader import bag_info, read_messages
     from moto_brake_eval.evaluation import evaluate_bags
     from moto_brake_eval.launch import launch
     from moto_brake_eval.metrics import evaluate
@@ -80,8 +80,12 @@ def test_launched_abs_run_bag_carries_the_estimation(tmp_path, name, source):
     result = launch(scenario, "abs", "lockstep", record=bag, timeout=300.0,
                     log_dir=tmp_path, progress=None)
     assert result.exit_code == 0, result.report()
-    topics = {t.name: t.count for t in bag_info(bag).topics}
-    assert topics["/moto/imu"] == 400
+    assert "/moto/imu" in {t.name for t in bag_info(bag).topics}
+    stamps = [(m.message.header.stamp.sec, m.message.header.stamp.nanosec)
+              for m in read_messages(bag, ["/moto/imu"])]
+    # one IMU sample per control period; sample 0 more than once only where the start
+    # handshake sent it again (docs/ros-interface.md, "The start of a lockstep run")
+    assert len(set(stamps)) == 400 and len(stamps) - 400 == stamps.count((0, 0)) - 1
     runs, _ = evaluate_bags([bag])
     fig = runs[0].figures
     offline = run_offline(scenario, "abs")

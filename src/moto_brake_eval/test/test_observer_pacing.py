@@ -54,9 +54,14 @@ def test_a_stopped_recorder_holds_the_run_and_loses_nothing(rclpy_context, proce
 
     info = bag_info(bag)
     assert not info.problems, info.problems
-    counts = {t.name: t.count for t in info.topics}
-    # the final state's sample goes out as ground truth only (run_completeness)
-    assert counts["/moto/wheel_speeds"] == status.sample, counts
+    from moto_brake_eval.bag.reader import read_messages
+
+    samples = [m.message.sample for m in read_messages(bag, ["/moto/wheel_speeds"])]
+    # every sample once, the final state's excepted (it goes out as ground truth only:
+    # run_completeness); sample 0 more than once only where the start handshake sent it
+    # again (docs/ros-interface.md, "The start of a lockstep run")
+    assert sorted(set(samples)) == list(range(status.sample))
+    assert len(samples) - status.sample == samples.count(0) - 1
 
 
 def test_a_dead_recorder_is_dropped_and_the_run_finishes(rclpy_context, processes, tmp_path):

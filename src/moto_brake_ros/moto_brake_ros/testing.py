@@ -22,6 +22,7 @@ DISCOVERY_TIMEOUT = 20.0
 
 
 _LEASES: dict[int, int] = {}  # domain -> the open lock file that holds it
+_LEASED = [0]  # leases this process has taken: each search starts one further on
 _SESSION_DOMAIN: list[int] = []
 
 
@@ -31,7 +32,10 @@ def lease_domain(first: int, last: int) -> int:
     An exclusive ``flock`` on ``<tmp>/moto-brake-ros-domains/<id>.lock``, kept until this
     process ends (the kernel drops it then, also on a crash): two test sessions started
     together, whose pids map to the same id, would otherwise exchange each other's samples.
-    The search starts at an offset from the pid, so sessions rarely contend for a lock."""
+    The search starts at an offset from the pid, so sessions rarely contend for a lock, and
+    one further on for each lease this process took before: the next test of a process does
+    not get back the domain the last one just gave up, where a participant of that test
+    (a node not destroyed yet, a TRANSIENT_LOCAL status) could still be heard."""
     import fcntl
     import tempfile
     from pathlib import Path
@@ -40,7 +44,7 @@ def lease_domain(first: int, last: int) -> int:
     locks.mkdir(exist_ok=True)
     span = last - first + 1
     for i in range(span):
-        domain = first + (os.getpid() + i) % span
+        domain = first + (os.getpid() + _LEASED[0] + i) % span
         if domain in _LEASES:
             continue
         fd = os.open(locks / f"{domain}.lock", os.O_RDWR | os.O_CREAT, 0o666)
@@ -50,6 +54,7 @@ def lease_domain(first: int, last: int) -> int:
             os.close(fd)
             continue
         _LEASES[domain] = fd
+        _LEASED[0] += 1
         return domain
     raise RuntimeError(f"every ROS domain id in [{first}, {last}] is held by another "
                        "process on this machine")

@@ -29,3 +29,13 @@ def test_a_full_range_is_refused_with_a_message():
         assert other.returncode != 0 and "held by another process" in other.stderr
     finally:
         release_domain(mine)
+
+
+def test_a_process_does_not_get_back_the_domain_it_just_gave_up():
+    from moto_brake_ros.testing import lease_domain, release_domain
+
+    first = lease_domain(213, 215)
+    release_domain(first)
+    second = lease_domain(213, 215)
+    release_domain(second)
+    assert second != first

@@ -235,12 +235,12 @@ class _Observer:
                 event_callbacks=SubscriptionEventCallbacks(matched=matched))
             self._writers[made] = writers
             return made
+        self._sub = sub
+        self._command_type, self._namespace = BrakeTorqueCommand, ns
         self.truth_sub = sub(VehicleState, f"{ns}/vehicle_state", self.truth.raw.append,
                              observer_qos(), raw=True)
-        # VOLATILE: it matches any controller's writer (a person's may be VOLATILE)
-        self.command_subs = [sub(BrakeTorqueCommand, f"{ns}/brake_torque/{w}",
-                                 self.commands[w].raw.append, control_qos(), raw=True)
-                             for w in wheels]
+        # made once a wheel's command writer is in the graph (connect_commands)
+        self.command_subs: dict[str, Any] = {}
         self.state_subs = {w: sub(SlipControllerState, f"{ns}/controller_state/{w}",
                                   self.states[w].raw.append, controller_output_qos(),
                                   raw=True)
@@ -250,10 +250,36 @@ class _Observer:
         self.clock_sub = sub(Clock, "/clock", lambda _m: None, control_qos())
         self._done = (SimulatorStatus.STATE_FINISHED, SimulatorStatus.STATE_FAILED)
 
+    def connect_commands(self) -> bool:
+        """Subscribe each wheel's ``brake_torque`` once its writers are in the graph, with
+        their durability (:func:`moto_brake_ros.qos.subscription_qos`); True when every
+        wheel has its reader.
+
+        DDS matches the two directions of a pair independently: this node's reader can be
+        matched while the controller's writer has not matched it yet, and a writer sends
+        nothing to a reader it has not matched. A TRANSIENT_LOCAL writer (ours:
+        :func:`moto_brake_ros.qos.controller_output_qos`) sends what it kept once it does,
+        to a TRANSIENT_LOCAL reader only; a VOLATILE writer's first commands can be lost
+        on a busy machine, and :meth:`record` then says so."""
+        from moto_brake_ros.qos import subscription_qos
+
+        for w in self.wheels:
+            if w in self.command_subs:
+                continue
+            topic = f"{self._namespace}/brake_torque/{w}"
+            offered = [p.qos_profile for p in self.node.get_publishers_info_by_topic(topic)]
+            if offered:
+                self.command_subs[w] = self._sub(self._command_type, topic,
+                                                 self.commands[w].raw.append,
+                                                 subscription_qos(offered), raw=True)
+        return len(self.command_subs) == len(self.wheels)
+
     def matched(self) -> bool:
         """The simulator's writers and each wheel's command writer are matched on this
         node's side (the simulator waits for its own side before it starts)."""
-        subs = (self.truth_sub, self.status_sub, self.clock_sub, *self.command_subs)
+        if not self.connect_commands():
+            return False
+        subs = (self.truth_sub, self.status_sub, self.clock_sub, *self.command_subs.values())
         return all(self._writers[s][0] > 0 for s in subs)
 
     def finished(self) -> bool:
@@ -307,7 +333,9 @@ class _Observer:
             if missing:
                 raise HarnessError(f"{len(missing)} samples without a {what}, the first "
                                    f"{missing[0][1]} of the {missing[0][0]} wheel: the "
-                                   "observer lost messages")
+                                   "observer lost messages (a VOLATILE writer sends nothing "
+                                   "to a reader it has not matched yet: offer "
+                                   "TRANSIENT_LOCAL, docs/ros-interface.md)")
         record = record_from_messages(truth, answers["front"], answers["rear"], spec.dt,
                                       scenario=spec.name)
         return record, commands

@@ -43,11 +43,11 @@ from typing import Any
 
 from moto_brake_ros import ros_env
 from moto_brake_ros import scheduling
+from moto_brake_ros.qos import subscription_qos
 
 DEFAULT_NAMESPACE = "/moto"
 STATUS_TYPE = "moto_brake_msgs/msg/SimulatorStatus"  # its final one says what was sent
 CLOCK_TOPIC = "/clock"
-SUBSCRIPTION_DEPTH = 5000  # the most KEEP_LAST takes here: seconds of a 1 kHz topic
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -106,19 +106,6 @@ def to_rosbags_qos(profile):
                span(profile.deadline), span(profile.lifespan),
                QosLiveliness(int(profile.liveliness)), span(profile.liveliness_lease_duration),
                bool(profile.avoid_ros_namespace_conventions))
-
-
-def subscription_qos(offered):
-    """A QoS that matches every offered profile (what rosbag2's recorder adapts to)."""
-    from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
-
-    reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
-    latched = bool(offered) and all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL
-                                    for q in offered)
-    return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=SUBSCRIPTION_DEPTH,
-        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
 class Recorder:
