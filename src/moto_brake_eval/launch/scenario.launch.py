@@ -20,10 +20,12 @@ from launch.actions import DeclareLaunchArgument, ExecuteProcess, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
+from moto_brake_control.names import CONTROLLER_NAMES
+
 # name -> (default or None: required, description)
 ARGUMENTS = {
     "scenario": (None, "scenario name (config/scenarios) or YAML path"),
-    "controller": ("fs_sosm", "sosm | gs_sosm | fs_sosm, or a controller YAML path"),
+    "controller": ("fs_sosm", f"{' | '.join(CONTROLLER_NAMES)}, or a controller YAML path"),
     "mode": ("lockstep", "lockstep | realtime"),
     "record": ("", "record the run into this rosbag2 directory (MCAP); empty: no recording"),
     "namespace": ("/moto", "namespace of the run's nodes and topics"),

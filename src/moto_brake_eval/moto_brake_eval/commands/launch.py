@@ -19,8 +19,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "everything cleanly. Exit status 1 if any process failed or the "
                     "recorded bag lost messages (fewer samples than the simulator sent).")
     parser.add_argument("scenario", help="scenario name (config/scenarios) or YAML path")
+    from moto_brake_control.names import CONTROLLER_NAMES
+
     parser.add_argument("--controller", default="fs_sosm",
-                        help="sosm | gs_sosm | fs_sosm, or a controller YAML path")
+                        help=f"{' | '.join(CONTROLLER_NAMES)}, or a controller YAML path")
     parser.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
     parser.add_argument("--record", type=Path, metavar="DIR",
                         help="record the run into this rosbag2 directory (must not exist)")
