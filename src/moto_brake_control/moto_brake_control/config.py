@@ -334,6 +334,15 @@ def resolve_config_path(name_or_path: str | os.PathLike) -> Path:
                                  f"{[str(d) for d in config_dirs()]}"])
 
 
+def config_label(name_or_path: str | os.PathLike | None, config: ControllerConfig) -> str:
+    """What a run's controller is called in its record, its bag and the tables: the name it
+    was loaded by (``abs``), a file's stem, else (a configuration given as an object, or
+    none) its law's name, ``config.controller`` (``abs`` runs the ``fs_sosm`` law)."""
+    if name_or_path is None or not str(name_or_path):
+        return config.controller
+    return Path(name_or_path).stem
+
+
 def read_yaml(path: Path) -> Any:
     """The YAML document of ``path``; unreadable, binary or malformed: one reason."""
     import yaml

@@ -24,15 +24,29 @@ DOCUMENT_VERSION = 1
 
 
 def config_document(config: ControllerConfig, wheel: str, wheel_radius: float,
-                    speed_source: str = "measured", vehicle=None) -> str:
+                    speed_source: str = "measured", vehicle=None, name: str = "") -> str:
     """YAML of everything needed to rebuild one wheel's controller (``vehicle``: the
-    estimators' `EstimatorVehicle`, for a controller that runs them)."""
+    estimators' `EstimatorVehicle`, for a controller that runs them), and what it is called
+    (``name``, `config.config_label`; a bag's evaluation names its run so)."""
     doc = {"version": DOCUMENT_VERSION, "wheel": wheel, "wheel_radius": float(wheel_radius),
            "parameters": to_parameters(config)}
+    if name:
+        doc["name"] = name
     if vehicle is not None:
         doc["speed_source"] = speed_source
         doc["vehicle"] = {k: float(v) for k, v in vehicle._asdict().items()}
     return yaml.safe_dump(doc, sort_keys=True)
+
+
+def name_from_document(text: str) -> str:
+    """The controller's name a document gives ('' for one written before it did, or for
+    text that is no such document)."""
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return ""
+    name = doc.get("name", "") if isinstance(doc, dict) else ""
+    return name if isinstance(name, str) else ""
 
 
 def estimation_from_document(text: str):

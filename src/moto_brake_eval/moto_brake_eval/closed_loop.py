@@ -172,17 +172,19 @@ def run_offline(scenario, controller_config, vehicle=None, roads=None, validate:
     sample); their vehicle model is `model_vehicle` (default: the nominal vehicle file),
     not the simulated `vehicle`.
     """
-    from moto_brake_control.config import check_period
+    from moto_brake_control.config import ControllerConfig, check_period, config_label
     from moto_brake_control.factory import compiled_law
     from moto_brake_sim.simulation import Simulation
     scenario, cfg = _resolve(scenario, controller_config)
+    label = config_label(None if isinstance(controller_config, ControllerConfig)
+                         else controller_config, cfg)
     dt = float(scenario.dt)
     if validate:
         check_period(cfg, dt, source=f"scenario {getattr(scenario, 'name', '')}")
         check_stated_bounds(cfg, f"controller {cfg.controller}")
     sim = Simulation(scenario, vehicle=vehicle, roads=roads)
     front, rear = make_controllers(cfg, sim.vehicle, dt, validate)
-    rec = RunRecord(scenario=str(getattr(scenario, "name", "")), controller=cfg.controller,
+    rec = RunRecord(scenario=str(getattr(scenario, "name", "")), controller=label,
                     dt=dt, cutout_speed=cfg.cutout_speed, g=sim.vehicle.g,
                     l_f=sim.vehicle.l_f, h=sim.vehicle.h)
     stop_time = math.inf if t_max is None else t_max - 0.5 * dt

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from moto_brake_control.controller import CONTROLLER_CODES
+from moto_brake_control.replay import name_from_document
 from moto_brake_eval.bag.errors import BagError
 from moto_brake_eval.closed_loop import RunRecord
 from moto_brake_eval.estimation_metrics import estimation_figures
@@ -69,10 +70,16 @@ def record_from_bag(bag: Path | str, namespace: str = "/moto",
                        f"(topics: {', '.join(sorted(present)) or 'none'})")
     streams: dict[str, dict] = {key: {} for key in topics}
     wanted = {v: k for k, v in topics.items() if v in present}
+    configs = {f"{namespace}/controller_config/{w}": w for w in ("front", "rear")}
     statuses: list[Any] = []
-    for item in read_messages(bag, topics=list(wanted), partial=True):
-        key = wanted[item.topic]
+    names: dict[str, str] = {}  # wheel -> the controller's name its latest document gives
+    for item in read_messages(bag, topics=list(wanted) + sorted(configs.keys() & present),
+                              partial=True):
         message: Any = item.message
+        if item.topic in configs:
+            names[configs[item.topic]] = name_from_document(message.data)
+            continue
+        key = wanted[item.topic]
         if key == "status":
             statuses.append(message)
         else:
@@ -92,9 +99,11 @@ def record_from_bag(bag: Path | str, namespace: str = "/moto",
             unfinished.insert(0, lost)  # the samples named: the most telling reason first
     reasons += refuse_partial(bag, unfinished, partial)
     scenario = statuses[-1].scenario if statuses else ""
-    controller = ""
+    # the name the controller's configuration gives (abs), else its law's (bags from
+    # before the documents named it)
+    controller = names.get("front") or names.get("rear") or ""
     for key in ("front", "rear"):
-        if streams[key]:
+        if streams[key] and not controller:
             code = next(iter(streams[key].values())).controller
             controller = CONTROLLER_NAMES.get(int(code), str(code))
             break

@@ -95,6 +95,8 @@ def test_launched_abs_run_bag_carries_the_estimation(tmp_path, name, source):
                 "speed_error_rms", "speed_error_max_mps", "jump_delay_front_s"):
         assert fig[key] == want[key], key
     assert runs[0].record.speed_source == source
+    # named as the run was started (the abs config), not by its law (fs_sosm)
+    assert runs[0].record.controller == offline.controller == "abs"
     # replay-check runs the estimators again on the recorded IMU and wheel speeds
     from moto_brake_eval.replay_bag import check_bag
     results, _ = check_bag(bag)

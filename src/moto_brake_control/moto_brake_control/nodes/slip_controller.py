@@ -72,7 +72,7 @@ from std_msgs.msg import Float64, String
 from moto_brake_msgs.msg import (BrakeTorqueCommand, RiderDemand, SimulatorStatus,
                                  SlipControllerState, SlipSetpoint, VehicleSpeed, WheelSpeeds)
 from moto_brake_control import baseline_config
-from moto_brake_control.config import (PARAMETERS, ControllerConfig,
+from moto_brake_control.config import (PARAMETERS, ControllerConfig, config_label,
                                        config_from_parameters, load_controller_config,
                                        node_parameter_name, old_name_refusal, to_parameters,
                                        validate_controller_config)
@@ -129,6 +129,7 @@ class SlipControllerNode(Node):
             "the defaults of the gain parameters", read_only=True)
         base = load_controller_config(config_name, validate=False) if config_name \
             else ControllerConfig()
+        self.config_label = config_label(config_name, base)
         # this wheel's parameters by their short names (V, alpha_star, ...) and the shared
         # ones; the other wheel's are not this node's (they stay as the file has them)
         self._names = {ros: spec for spec in PARAMETERS
@@ -341,7 +342,7 @@ class SlipControllerNode(Node):
         est = self.estimation
         self.config_pub.publish(String(data=config_document(
             self.config, self.wheel, self.radius, self.speed_source,
-            est.vehicle if est is not None else None)))
+            est.vehicle if est is not None else None, self.config_label)))
 
     # ---------------------------------------------------------------- samples
     def _on_input(self, ready) -> None:
