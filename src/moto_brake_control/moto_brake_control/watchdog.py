@@ -62,32 +62,36 @@ class LateAnswers:
     it (on ice, 1450-1800 N m after a 250 ms stall at the start of a run on a busy core,
     and the wheel locked).
 
-    ``released(sample, now_ns)`` before each answer (steady clock): sample k is published
-    at ``p0 + k dt`` plus the simulator's own slips, so ``D = now - k dt`` is the answer's
-    lateness up to a constant, and it only falls when samples are answered faster than they
-    are produced, i.e. when a backlog is worked off (a slip of the simulator raises it). A
-    fall of more than ``timeout`` below its highest value since the last release proves the
-    answer at that highest value was at least ``timeout`` late: the actuator had released,
-    and True says so (the caller cuts the integrator to the fallback torque). A lower bound
-    on the lateness, so it never fires on answers that were applied; during a long backlog
-    it fires every ``timeout`` of it, so what winds up between two releases is at most
-    ``timeout`` of the law's torque rate. Lockstep has no such timeout: never call it
-    there (the offline loop's numbers would change)."""
+    ``cut(sample, now_ns, torque)`` before each answer (steady clock; ``torque``: the
+    integrator's now): sample k is published at ``p0 + k dt`` plus the simulator's own
+    slips, so ``D = now - k dt`` is the answer's lateness up to a constant, and it only
+    falls when samples are answered faster than they are produced, i.e. when a backlog is
+    worked off (a slip of the simulator raises it). A fall of more than ``timeout`` below
+    its highest value since the last cut proves the answer at that highest value was at
+    least ``timeout`` late: the actuator had released it and what followed. The result is
+    then the integrator's torque at that answer, where the backlog began (the caller cuts
+    the integrator to it: anti-windup by holding, not a fresh application from 0, which
+    made short stalls cost 5-30 % of a dry stop), else None. A lower bound on the
+    lateness, so it never fires on answers that were applied; during a long backlog it
+    fires every ``timeout`` of it, always back to the torque before the backlog, so what
+    winds up between two cuts is at most ``timeout`` of the law's torque rate. Lockstep
+    has no such timeout: never call it there (the offline loop's numbers would change)."""
 
     timeout: float  # [s] the actuator's command timeout
     dt: float       # control period [s]
-    _highest: float | None = None  # the highest D [s] since the last release
+    _highest: float | None = None  # the highest D [s] since the last cut
+    _torque: float = 0.0           # the integrator's torque at that answer [N m]
 
-    def released(self, sample: int, now_ns: int) -> bool:
+    def cut(self, sample: int, now_ns: int, torque: float) -> float | None:
         late = now_ns * 1e-9 - sample * self.dt
         if self._highest is None or late > self._highest:
-            self._highest = late
-            return False
+            self._highest, self._torque = late, torque
+            return None
         if self._highest - late > self.timeout:
             self._highest = late
-            return True
-        return False
+            return self._torque
+        return None
 
     def reset(self) -> None:
         """A new run (its sample 0 is published at another time)."""
-        self._highest = None
+        self._highest, self._torque = None, 0.0

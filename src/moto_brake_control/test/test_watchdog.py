@@ -32,36 +32,43 @@ def _answer_times(samples, start_ms, per_sample_ms):
     return [(k, int((start_ms + i * per_sample_ms) * MS)) for i, k in enumerate(samples)]
 
 
-def test_answers_in_time_never_release_whatever_their_jitter_or_the_simulators_slips():
+def _cuts(late, answers, torque=lambda k: 10.0 * k):
+    """Samples at which the detector cuts, and to what; ``torque(k)``: the integrator's
+    torque before answering k (a law ramping up on a released wheel)."""
+    return [(k, c) for k, t in answers if (c := late.cut(k, t, torque(k))) is not None]
+
+
+def test_answers_in_time_never_cut_whatever_their_jitter_or_the_simulators_slips():
     late = LateAnswers(timeout=0.02, dt=0.001)
     jitter = [0.0, 0.9, 0.1, 0.7, 0.0, 0.95]
     on_time = [(k, int((5000 + k + jitter[k % 6]) * MS)) for k in range(2000)]
     # the simulator stalls 300 ms at sample 2000 and slips its schedule: later samples come
     # 300 ms later than k dt says, and are answered at once
     slipped = [(k, int((5300 + k) * MS)) for k in range(2000, 4000)]
-    assert not any(late.released(k, t) for k, t in on_time + slipped)
+    assert _cuts(late, on_time + slipped) == []
 
 
-def test_a_backlog_worked_off_releases_once_per_timeout_of_it_and_not_after():
+def test_a_backlog_worked_off_is_cut_back_to_where_it_began_once_per_timeout_of_it():
     """A controller stalled 250 ms from the start of a run, then answering the queue at
     0.05 ms a sample: each answer of the queue was later than the actuator takes, and the
-    detector says so once for every 20 ms it catches up (what can wind up between two
-    releases is 20 ms of the law's torque rate); once it is in time again, never."""
+    detector says so once for every 20 ms it catches up, each time back to the torque
+    before the queue (what can wind up between two cuts is 20 ms of the law's ramp); once
+    it is in time again, never."""
     late = LateAnswers(timeout=0.02, dt=0.001)
     queue = _answer_times(range(0, 263), 250.0, 0.05)   # caught up at about sample 263
     in_time = _answer_times(range(263, 1000), 263.2, 1.0)
-    released = [k for k, t in queue if late.released(k, t)]
-    assert len(released) == 250 // 21 and released[0] == 22
-    assert all(b - a == 22 for a, b in zip(released, released[1:])), released
-    assert not any(late.released(k, t) for k, t in in_time)
+    cuts = _cuts(late, queue)
+    assert [k for k, _ in cuts] == list(range(22, 263, 22))
+    assert all(c == 0.0 for _, c in cuts)      # the torque before sample 0
+    assert _cuts(late, in_time) == []
 
 
-def test_a_stall_mid_run_releases_when_its_queue_is_answered_and_reset_forgets_the_run():
+def test_a_stall_mid_run_is_cut_back_to_its_torque_before_and_reset_forgets_the_run():
     late = LateAnswers(timeout=0.02, dt=0.001)
     before = _answer_times(range(0, 500), 1000.0, 1.0)
     # SIGSTOP for 100 ms after sample 499: samples 500..599 queued, answered at 0.02 ms each
     queue = _answer_times(range(500, 605), 1600.0, 0.02)
-    assert not any(late.released(k, t) for k, t in before)
-    assert [k for k, t in queue if late.released(k, t)][:1] == [521]
+    assert _cuts(late, before) == []
+    assert _cuts(late, queue)[:1] == [(521, 5000.0)]   # where the queue began: sample 500
     late.reset()  # a new run: its sample 0 comes at a new time
-    assert not any(late.released(k, t) for k, t in _answer_times(range(0, 100), 9000.0, 1.0))
+    assert _cuts(late, _answer_times(range(0, 100), 9000.0, 1.0)) == []

@@ -90,7 +90,7 @@ from moto_brake_control.sample_sync import Repeat, SampleAssembler
 from moto_brake_control.replay import config_document
 from moto_brake_control.watchdog import LateAnswers, SampleWatchdog
 from moto_brake_ros import imu, scheduling
-from moto_brake_ros.actuator import COMMAND_TIMEOUT, FALLBACK
+from moto_brake_ros.actuator import COMMAND_TIMEOUT
 from moto_brake_ros.frames import wheel_frame
 from moto_brake_ros.parameters import accept_integers, declare, descriptor, make_descriptor
 from moto_brake_ros.intra import IntraProcess, Refusals, make_publisher, make_subscription
@@ -162,9 +162,9 @@ class SlipControllerNode(Node):
         self.stale_timeout = declare(self, "stale_timeout", 0.05, make_descriptor(
             "age [s] of the last complete sample that trips the watchdog", 1e-3, 10.0))
         self.command_timeout = declare(self, "command_timeout", COMMAND_TIMEOUT, make_descriptor(
-            "realtime: the actuator's command timeout [s] (the simulator's): an answer "
-            "later than it was not applied, and the law's torque integrator is cut to the "
-            "actuator's fallback", 1e-4, 10.0, read_only=True))
+            "realtime: the actuator's command timeout [s] (the simulator's): answers "
+            "later than it were not applied, and the law's torque integrator is held at "
+            "its torque before them", 1e-4, 10.0, read_only=True))
 
         self.realtime = scheduling.declare(self)
         self.speed_source = self._declare_str(
@@ -192,6 +192,7 @@ class SlipControllerNode(Node):
                 raise StartupError("; ".join(why))
             self.estimation = NodeEstimation(self.config, self.wheel, vehicle,
                                              self.speed_source)
+        warm_up(self.core, self.estimation, radius)
         self.controller_code = CONTROLLER_CODES[self.config.controller]
         self.wheel_code = WHEELS.index(self.wheel)
         self.frame_id = wheel_frame(self.wheel)
@@ -373,18 +374,22 @@ class SlipControllerNode(Node):
         self._answer = self._publish(ready.sample, ready.stamp_ns, est.output, 0, late)
 
     def _released_if_late(self, sample: int) -> int:
-        """Realtime: cut the law's torque integrator to the actuator's fallback once this
-        controller's answers are known to have come too late to be applied (a backlog
-        worked off: :class:`~moto_brake_control.watchdog.LateAnswers`); FAULT_LATE for
-        this sample's state if so."""
-        if not (self._realtime and self._late.released(sample, time.monotonic_ns())):
+        """Realtime: once this controller's answers are known to have come too late to be
+        applied (a backlog worked off: :class:`~moto_brake_control.watchdog.LateAnswers`),
+        cut the law's torque integrator back to where it was when the backlog began;
+        FAULT_LATE for this sample's state if so."""
+        if not self._realtime:
             return 0
-        self.core.T = min(self.core.T, FALLBACK)
+        torque = self._late.cut(sample, time.monotonic_ns(), self.core.T)
+        if torque is None:
+            return 0
+        self.core.T = min(self.core.T, torque)
         self.late_releases += 1
         self.get_logger().warning(
             f"answers more than {self.command_timeout:g} s late (a backlog worked off): "
-            "the actuator had released them; the torque integrator is cut to "
-            f"{FALLBACK:g} N m ({self.late_releases} so far)", throttle_duration_sec=1.0)
+            "the actuator had released them; the torque integrator is held at "
+            f"{torque:.0f} N m, where the backlog began ({self.late_releases} so far)",
+            throttle_duration_sec=1.0)
         return FAULT_LATE
 
     def _on_rider(self, msg) -> None:
@@ -467,6 +472,23 @@ class SlipControllerNode(Node):
             out.alpha, out.V, out.torque_rate, out.torque, self._last_input.vehicle_speed,
             flags, out.region_switches, *self._estimate, rejected))
         return command
+
+
+def warm_up(core, estimation, radius: float) -> None:
+    """One sample through copies of the law and the estimators, at start-up: the first
+    call of each compiled function goes through numba's dispatcher once (~16 ms for
+    ``abs``'s per-sample path here), which a realtime run's first samples would otherwise
+    pay, late enough for the actuator to release them. The node's own objects are not
+    touched: its first sample is the offline loop's first."""
+    import copy
+
+    core = copy.deepcopy(core)
+    v = 20.0  # [m/s] a rolling wheel: any finite sample goes the same compiled way
+    if estimation is None:
+        core.step(v / radius, v, 0.1, True, math.nan)
+        return
+    copy.deepcopy(estimation).step(core, v / radius, True, v / radius, True,
+                                   (0.0, -9.81, 0.0, True), v, True, 0.1, math.nan)
 
 
 def create_node(wheel: str | None = None, intra: IntraProcess | None = None,
