@@ -30,12 +30,28 @@ class _ReleasedRun:
         return self.length
 
 
+def _healthy(collector, samples: int = 100) -> bool:
+    """The front's last ``samples`` of ground truth rolling (no lock, slip below 0.3) and
+    its actuator applying the controller's commands (no fallback in the latest status)."""
+    truth = collector.truth[-samples:] if len(collector.truth) >= samples else []
+    status = collector.status[-1] if collector.status else None
+    return bool(truth) and status is not None and \
+        not status.fallback & status.FALLBACK_FRONT and \
+        all(not m.front_locked and m.slip_front < 0.3 for m in truth)
+
+
 def _run_with_fault(rclpy_context, processes, scenario, fault):
     with probed_run(rclpy_context, processes, "fs_sosm",
                     {"mode": "realtime", "scenario": scenario},
                     {"use_sim_time": False}) as (executor, _node, collector):
         front = processes.processes[0]
         spin_until(executor, lambda: len(collector.truth) > 300, 60, "300 samples")
+        # The fault hits a controller that keeps up and a wheel that rolls: on a loaded
+        # machine a live controller that is starved can lock the wheel on ice by itself
+        # (its answers late, then a burst of them), and such a lock is not the dead or
+        # stopped controller's held command, which is what this test is about.
+        spin_until(executor, lambda: _healthy(collector), 60,
+                   "the front controller in time and its wheel rolling")
         # The probe sees the run late, by a lag a loaded machine makes anything: ``at`` is
         # a sample before the fault, and how long the controller has been gone is read off
         # the plant (the simulator's status, the ground truth), never off the probe's clock

@@ -278,7 +278,7 @@ class SlipControllerNode(Node):
         # realtime only (the status says so): answers too late for the actuator
         self._late = LateAnswers(self.command_timeout, self.core.dt)
         self._realtime = False
-        self.late_releases = 0  # times the integrator was cut for that
+        self.late_holds = 0  # times the integrator was held back for that
         self._silence_reported = False
         # A steady timer on the steady clock: it costs nothing per sample and runs when
         # sim time stands still.
@@ -356,7 +356,7 @@ class SlipControllerNode(Node):
             return
         self._last_input = ready
         self._samples += 1
-        late = self._released_if_late(ready.sample)
+        late = self._hold_if_late(ready.sample)
         if self.estimation is None:
             out = self.core.step(ready.wheel_speed, ready.vehicle_speed, ready.slip_setpoint,
                                  ready.valid, rider_for(self.rider, ready.rider))
@@ -373,7 +373,7 @@ class SlipControllerNode(Node):
         self._last_mode = est.output.mode
         self._answer = self._publish(ready.sample, ready.stamp_ns, est.output, 0, late)
 
-    def _released_if_late(self, sample: int) -> int:
+    def _hold_if_late(self, sample: int) -> int:
         """Realtime: once this controller's answers are known to have come too late to be
         applied (a backlog worked off: :class:`~moto_brake_control.watchdog.LateAnswers`),
         cut the law's torque integrator back to where it was when the backlog began;
@@ -384,11 +384,11 @@ class SlipControllerNode(Node):
         if torque is None:
             return 0
         self.core.T = min(self.core.T, torque)
-        self.late_releases += 1
+        self.late_holds += 1
         self.get_logger().warning(
             f"answers more than {self.command_timeout:g} s late (a backlog worked off): "
             "the actuator had released them; the torque integrator is held at "
-            f"{torque:.0f} N m, where the backlog began ({self.late_releases} so far)",
+            f"{torque:.0f} N m, where the backlog began ({self.late_holds} so far)",
             throttle_duration_sec=1.0)
         return FAULT_LATE
 
