@@ -70,8 +70,9 @@ class LateAnswers:
     its highest value since the last cut proves the answer at that highest value was at
     least ``timeout`` late: the actuator had released it and what followed. The result is
     then the integrator's torque at that answer, where the backlog began (the caller cuts
-    the integrator to it: anti-windup by holding, not a fresh application from 0, which
-    made short stalls cost 5-30 % of a dry stop), else None. A lower bound on the
+    the integrator to it: anti-windup by holding at the law's last operating torque, not
+    a cut to 0, which would make every short stall a new first application), else None.
+    A lower bound on the
     lateness, so it never fires on answers that were applied; during a long backlog it
     fires every ``timeout`` of it, always back to the torque before the backlog, so what
     winds up between two cuts is at most ``timeout`` of the law's torque rate. Lockstep
