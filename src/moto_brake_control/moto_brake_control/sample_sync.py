@@ -363,8 +363,13 @@ class SampleAssembler:
             setpoint, setpoint_ok = self.latest_setpoint, self.latest_setpoint_valid
         if self.sync_rider and self._rider_spans and self._rider_spans[0][1] < sample:
             self._rider_spans = [s for s in self._rider_spans if s[1] >= sample]
-        for k in [k for k in self._pending if k <= sample]:
-            del self._pending[k]
+        if sample == self.last_answered + 1:
+            # no slot at or below the last answered sample is ever made, so this one is the
+            # only slot to go: O(1) per sample while a backlog of thousands is worked off
+            del self._pending[sample]
+        else:
+            for k in [k for k in self._pending if k <= sample]:
+                del self._pending[k]
         self.last_answered = sample
         self._answered_wheel = (slot[0], slot[1], slot[2], slot[5], slot[6])
         self._copies.clear()

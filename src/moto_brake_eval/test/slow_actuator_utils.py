@@ -2,7 +2,8 @@
 no delay): the setting of the set-point policy's closed-loop tests."""
 import dataclasses
 
-from moto_brake_eval.closed_loop import nominal_vehicle
+from moto_brake_eval.closed_loop import nominal_vehicle, run_offline
+from moto_brake_eval.metrics import evaluate
 from moto_brake_sim.scenario import load_scenario
 
 
@@ -16,3 +17,12 @@ def slow_actuator_stop(scenario: str, seed: int, wheel_noise: float, bandwidth_h
     vehicle = dataclasses.replace(nominal_vehicle(), actuator_bandwidth_hz=bandwidth_hz,
                                   actuator_delay_s=delay_s)
     return noisy, vehicle
+
+
+def clean_stop(scenario, config, vehicle):
+    """``(record, figures)`` of ``config`` on that stop, which must have stopped without a
+    lock or a pitch-over."""
+    rec = run_offline(scenario, config, vehicle=vehicle)
+    fig = evaluate(rec)
+    assert fig["stopped"] and fig["lock_events"] == 0 and not fig["pitch_over"], fig
+    return rec, fig

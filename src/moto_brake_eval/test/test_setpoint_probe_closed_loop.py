@@ -14,10 +14,8 @@ import pytest
 
 from moto_brake_control.config import load_controller_config
 from moto_brake_control.estimation_config import EstimationConfig
-from moto_brake_eval.closed_loop import run_offline
-from moto_brake_eval.metrics import evaluate
 from moto_brake_sim.params import load_roads
-from slow_actuator_utils import slow_actuator_stop
+from slow_actuator_utils import clean_stop, slow_actuator_stop
 
 SNOW = load_roads()["snow"]
 
@@ -35,9 +33,7 @@ def test_probe_takes_a_noisy_snow_stop_with_a_slow_actuator_to_the_peak(seed):
     lo, hi = SNOW.share_band(0.97)
     ratio = {}
     for name, c in (("probe", cfg), ("off", off)):
-        rec = run_offline(scenario, c, vehicle=vehicle)
-        fig = evaluate(rec)
-        assert fig["stopped"] and fig["lock_events"] == 0
+        rec, fig = clean_stop(scenario, c, vehicle)
         ratio[name] = fig["distance_ratio"]
         # the stop after the first application, above the low-speed end
         m = (np.asarray(rec.t) > 1.0) & (np.asarray(rec.v) > 5.0)

@@ -14,10 +14,8 @@ import pytest
 
 from moto_brake_control.config import load_controller_config
 from moto_brake_control.setpoint_policy import TRACK
-from moto_brake_eval.closed_loop import run_offline
-from moto_brake_eval.metrics import evaluate
 from moto_brake_sim.params import load_roads
-from slow_actuator_utils import slow_actuator_stop
+from slow_actuator_utils import clean_stop, slow_actuator_stop
 
 COBBLE = load_roads()["dry_cobblestone"]
 
@@ -30,9 +28,7 @@ def test_search_on_a_flat_curve_with_a_slow_actuator_ends_near_the_peak(seed):
     edge, _ = COBBLE.share_band(0.97)
     ratio = {}
     for name, c in (("evidence", cfg), ("fit alone", off)):
-        rec = run_offline(scenario, c, vehicle=vehicle)
-        fig = evaluate(rec)
-        assert fig["stopped"] and fig["lock_events"] == 0 and not fig["pitch_over"]
+        rec, fig = clean_stop(scenario, c, vehicle)
         ratio[name] = fig["distance_ratio"]
         phase = np.asarray(rec.policy_f)
         end = int(np.argmax(phase == TRACK))
