@@ -31,7 +31,8 @@ and scores the results, with the constraints (``Trial.set_constraint``, feasible
 value is <= 0) per campaign: runs failed or without a valid stop, runs with a lock above
 the cut-out, runs with the rear lifted for more than ``LIFT_RUN_MIN_S`` (the suite is to
 have none), pitch-over runs, each less its ``allow``. When the controller's own values
-of the searched parameters all lie in their ranges, trial 0 is the file as it is. A trial
+of the searched parameters (its defaults for those the file leaves out) all lie in their
+ranges, trial 0 is the file as it is. A trial
 whose file the controller checks refuse (e.g. V below the (17) bound for the bounds the
 file carries) is infeasible and not run (``refused`` in the report). The best feasible
 trial's file is copied to ``best.yaml``; ``report.json`` lists every trial (parameters,
@@ -392,9 +393,12 @@ def tune(spec: TuneSpec, out_dir: str | Path, workers: int | None = None,
 
 
 def own_values(spec: TuneSpec) -> dict | None:
-    """The searched parameters' values in the controller's own file, if every one lies in
-    its range (the tune's first trial then scores the file as it is), else None."""
-    base = _base_parameters(spec)
+    """The searched parameters' values in the controller's own file (a parameter the file
+    leaves out: its default), if every one lies in its range (the tune's first trial then
+    scores the file as it is), else None."""
+    from moto_brake_control.config import load_controller_config, to_parameters
+    base = {**to_parameters(load_controller_config(spec.controller, validate=False)),
+            **_base_parameters(spec)}
     own = {}
     for p in spec.params:
         m = _INDEXED.match(p.name)

@@ -1,6 +1,8 @@
 """A wrong spec is refused before anything runs, with one line naming the field."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from campaign_specs import SHORT
 from moto_brake_campaign.spec import load_spec
@@ -71,3 +73,19 @@ def test_digest_follows_what_decides_the_cases(write_spec):
     b = load_spec(write_spec("# a comment\n" + SHORT, "b.yaml"))
     c = load_spec(write_spec(SHORT.replace("0.1]", "0.2]"), "c.yaml"))
     assert a.digest == b.digest != c.digest
+
+
+def test_shipped_specs_load_and_the_validation_samples_the_robustness_envelope():
+    """Every spec in config/campaigns builds; the validation campaign is the robustness
+    envelope (same base, overrides and factors but the controller) at other points."""
+    root = Path(__file__).resolve().parents[1] / "config" / "campaigns"
+    specs = {p.stem: load_spec(p) for p in sorted(root.glob("*.yaml"))}
+    assert {"suite", "robustness", "robustness_validation"} <= set(specs)
+    rob, val = specs["robustness"], specs["robustness_validation"]
+
+    def envelope(spec):
+        return {f.name: (f.values, f.range, f.mode) for f in spec.blocks[0].factors
+                if f.name != "controller"}
+    assert envelope(val) == envelope(rob)
+    assert (val.base_name, val.base, val.method) == (rob.base_name, rob.base, rob.method)
+    assert set(val.controllers) == {"abs"} and val.seed != rob.seed and val.n >= rob.n

@@ -149,6 +149,11 @@ def test_indexed_parameters_address_one_region(tmp_path):
     assert list(cfg.front.V[:1]) + list(cfg.front.V[2:]) == \
         list(own.front.V[:1]) + list(own.front.V[2:])
     assert own_values(spec) == {"front.V[1]": own.front.V[1]}
+    # a parameter the file leaves out scores at its default (fs_sosm.yaml has no
+    # handback_time)
+    spec = spec_with("  front.V[1]: [500.0, 5000.0]\n  handback_time: [0.01, 1.0]\n")
+    assert own_values(spec) == {"front.V[1]": own.front.V[1],
+                                "handback_time": own.handback_time}
     with pytest.raises(ConfigError, match=r"front.V\[9\]"):
         spec_with("  front.V[9]: [500.0, 5000.0]\n")
     with pytest.raises(ConfigError, match=r"dt\[0\]"):

@@ -14,8 +14,12 @@ tyre could carry. The guard knows the nominal vehicle only (``l_f``, ``h``, ``m`
   i.e. the rear is off the ground: the real limit is below the nominal one (CoG higher
   or further back). At each lift the reference is learned as ``(1 - lift_margin)`` x the
   deceleration the rear came up at (never raised again), and while the pitch stays
-  beyond ``lift_pitch`` it is a further ``lift_extra g l_f / h`` lower, so the bike
-  rotates back onto its rear wheel.
+  beyond ``lift_pitch`` it is a further ``lift_extra g l_f / h`` lower, or the tipping
+  limit of the rotated body where that is lower (`tip_scale`: the limit falls as the
+  bike rotates about its front contact, to 0 with the CoG over it), so the bike rotates
+  back onto its rear wheel. With the constant offset only, a bike that lifted near its
+  limit (lighter and with a higher CoG than the nominal one) was held at about the level
+  bike's limit while that of the rotated one fell below it, and went slowly over.
 
 Per sample: while ``-a_hat > a_ref`` the cap starts at the front torque commanded last
 and falls at ``lift_gain (-a_hat - a_ref) m r_f`` [N m/s]; below ``a_ref`` it rises at
@@ -51,8 +55,8 @@ from .estimation_config import EstimationConfig
 
 # gp: parameters of `guard_step`
 (GP_ENABLED, GP_T_MAX, GP_MARGIN, GP_EXTRA, GP_PITCH_LIFT, GP_K, GP_KP, GP_CAP0,
- GP_RISE) = range(9)
-GP_SIZE = 9
+ GP_RISE, GP_TIP) = range(10)
+GP_SIZE = 10
 # gs: state
 GS_CAP, GS_LIFTED, GS_LEARNED = range(3)
 GS_SIZE = 3
@@ -71,7 +75,9 @@ def guard_step(gp, gs, a_hat, pitch, T_front_prev, pitch_acc):
         # (CoG higher or further back than the nominal vehicle's)
         gs[GS_LEARNED] = min(gs[GS_LEARNED], gp[GP_MARGIN] * -a_hat)
     gs[GS_LIFTED] = 1.0 if lifted else 0.0
-    ref = gs[GS_LEARNED] - gp[GP_EXTRA] if lifted else gs[GS_LEARNED]
+    ref = min(gs[GS_LEARNED] - gp[GP_EXTRA],
+              gs[GS_LEARNED] * tip_scale(gp[GP_TIP], pitch - gp[GP_PITCH_LIFT])) \
+        if lifted else gs[GS_LEARNED]
     err = -a_hat - ref
     if err > 0.0:
         gs[GS_CAP] = max(0.0, min(gs[GS_CAP], T_front_prev) - gp[GP_K] * err)
@@ -83,6 +89,20 @@ def guard_step(gp, gs, a_hat, pitch, T_front_prev, pitch_acc):
             # the cap is what holds the front torque down: it may rise, slowly
             gs[GS_CAP] = min(gp[GP_T_MAX], gs[GS_CAP] + min(rise, -gp[GP_K] * err))
     return gs[GS_CAP]
+
+
+@njit
+def tip_scale(tip, rotation):
+    """The tipping limit of a bike rotated by ``rotation`` [rad] about the front contact,
+    relative to the level one: ``tan(tip - rotation) / tan(tip)``, ``tip = atan(l_f / h)``
+    (the CoG's angle from the vertical over the front contact; balance of the
+    deceleration's moment ``m a (h cos + l_f sin)`` against the weight's ``m g (l_f cos - h
+    sin)``). 0 once the CoG is over the contact."""
+    if not rotation > 0.0:
+        return 1.0
+    if rotation >= tip:
+        return 0.0
+    return math.tan(tip - rotation) / math.tan(tip)
 
 
 def guard_reset(gp, gs, a_ref):
@@ -115,7 +135,8 @@ class LiftGuard:
         self.rise = c.lift_rise * self.dt       # N m per sample; 0: the fall law's rate
         self.gp = np.zeros(GP_SIZE)
         self.gp[:] = (1.0 if self.enabled else 0.0, self.T_max, self.margin, self.extra,
-                      self.pitch_lift, self.k, self.kp, self.cap0, self.rise)
+                      self.pitch_lift, self.k, self.kp, self.cap0, self.rise,
+                      math.atan2(vehicle.l_f, vehicle.h))
         self.gs = np.zeros(GS_SIZE)
         self.reset()
 

@@ -1,8 +1,11 @@
-"""Rear-lift guard: the feed-forward start of its cap and the cap's anti-windup rise."""
+"""Rear-lift guard: the feed-forward start of its cap, the cap's anti-windup rise, and the
+tipping limit of a bike rotating about its front contact."""
+import math
+
 import pytest
 
 from moto_brake_control.estimation_config import EstimationConfig
-from moto_brake_control.lift_guard import LiftGuard
+from moto_brake_control.lift_guard import LiftGuard, tip_scale
 from moto_brake_sim.params import load_vehicle
 
 
@@ -41,3 +44,27 @@ def test_cap_falls_above_the_reference_and_the_former_law_without_lift_rise():
     # lift_rise 0: the former law, rising at the fall law's rate whether it binds or not
     f = _guard(lift_start=0.8)
     assert f.step(-2.0, 0.0, 0.0) > 0.8 * f.T_static
+
+
+@pytest.mark.parametrize("rotation", [0.0, 0.05, 0.2, 0.5, 0.8])
+def test_tip_scale_is_the_moment_balance_of_the_rotated_body(rotation):
+    """The CoG at (l_f, h) from the front contact, the body rotated forward by
+    ``rotation``: the deceleration whose moment about the contact balances the weight's,
+    relative to the level bike's g l_f / h."""
+    veh = load_vehicle()
+    x = veh.l_f * math.cos(rotation) - veh.h * math.sin(rotation)   # ahead of the contact
+    z = veh.h * math.cos(rotation) + veh.l_f * math.sin(rotation)   # above it
+    a_tip = veh.g * x / z if x > 0.0 else 0.0
+    tip = math.atan2(veh.l_f, veh.h)
+    assert tip_scale(tip, rotation) == pytest.approx(a_tip / (veh.g * veh.l_f / veh.h))
+    assert tip_scale(tip, -0.1) == 1.0 and tip_scale(tip, tip + 0.1) == 0.0
+
+
+def test_lifted_reference_falls_as_the_bike_rotates():
+    """Lifted at the same deceleration, a bike rotated further onto its front wheel is
+    held to a lower reference, so the cap falls faster."""
+    def cap_after(pitch):
+        g = _guard(lift_start=1.0)
+        g.step(-0.9 * g.a_lim, 0.15, g.cap)          # the lift: the reference is learned
+        return g.step(-0.85 * g.a_lim, pitch, g.cap)
+    assert cap_after(0.35) < cap_after(0.2) < cap_after(0.15)

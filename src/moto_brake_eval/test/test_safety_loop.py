@@ -96,3 +96,17 @@ def test_abs_keeps_a_higher_cog_from_going_over():
                       vehicle=dataclasses.replace(veh, h=1.2 * veh.h))
     m = evaluate(rec)
     assert rec.stopped and not m["pitch_over"]
+
+
+def test_abs_keeps_a_light_bike_with_a_higher_cog_from_going_over():
+    """20 % lighter and a 20 % higher CoG: the rear comes up well below the nominal limit
+    and the bike rotates onto its front wheel; the guard's reference follows the tipping
+    limit as it rotates (`lift_guard.tip_scale`), so the body comes back instead of going
+    over (with the lifted reference a constant offset below the learned one it reached 1.8
+    rad)."""
+    veh = load_vehicle()
+    light_high = dataclasses.replace(veh, mass=0.8 * veh.mass, h=1.2 * veh.h)
+    rec = run_offline("emergency_dry_asphalt", "abs", vehicle=light_high)
+    m = evaluate(rec)
+    assert rec.stopped and not m["pitch_over"]
+    assert m["pitch_max_rad"] < 0.5 * m["pitch_over_threshold_rad"]
