@@ -32,9 +32,9 @@ value is <= 0) per campaign: runs failed or without a valid stop, runs with a lo
 the cut-out, runs with the rear lifted for more than ``LIFT_RUN_MIN_S`` (the suite is to
 have none), pitch-over runs, each less its ``allow``. When the controller's own values
 of the searched parameters (its defaults for those the file leaves out) all lie in their
-ranges, trial 0 is the file as it is. A trial
-whose file the controller checks refuse (e.g. V below the (17) bound for the bounds the
-file carries) is infeasible and not run (``refused`` in the report). The best feasible
+ranges, trial 0 is the file as it is. A trial whose file the controller checks refuse
+(e.g. V below the (17) bound for the bounds the file carries) is infeasible and not run
+(``refused`` in the report). The best feasible
 trial's file is copied to ``best.yaml``; ``report.json`` lists every trial (parameters,
 score, per-campaign figures and constraint counts). Deterministic for a seed: the sampler
 is seeded and every case is deterministic from its id.
@@ -397,8 +397,8 @@ def own_values(spec: TuneSpec) -> dict | None:
     leaves out: its default), if every one lies in its range (the tune's first trial then
     scores the file as it is), else None."""
     from moto_brake_control.config import load_controller_config, to_parameters
-    base = {**to_parameters(load_controller_config(spec.controller, validate=False)),
-            **_base_parameters(spec)}
+    # the loaded file: its own values and the defaults of what it leaves out
+    base = to_parameters(load_controller_config(spec.controller, validate=False))
     own = {}
     for p in spec.params:
         m = _INDEXED.match(p.name)
