@@ -14,7 +14,9 @@ the simulator's pacing mode. No ROS.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from collections import deque
+from dataclasses import dataclass, field
 
 
 @dataclass
@@ -50,49 +52,112 @@ class SampleWatchdog:
         return max(periods, 0)
 
 
+# prefix maxima of the lateness kept for the proof (the oldest go first): a run's new
+# maxima are its slips and stalls, a few per second at most, so this is minutes of them
+LATE_RECORDS = 4096
+
+
 @dataclass
 class LateAnswers:
     """Realtime: have this controller's answers come too late for the actuator to apply?
 
     The actuator applies a command only while it answers a sample at most ``timeout`` of
     plant time old (:mod:`moto_brake_ros.actuator`); otherwise it releases. A controller
-    that was descheduled or stopped works through its queued samples afterwards, and the
-    slip of those samples is the released wheel's: the law's torque integrator winds up on
-    commands that were never applied, and the first command that is in time again carries
-    it (on ice, 1450-1800 N m after a 250 ms stall at the start of a run on a busy core,
+    that was descheduled, starved or stopped works through its queued samples afterwards,
+    and the slip of those samples is the released wheel's: the law's torque integrator
+    winds up on commands that were never applied, and the first command that is in time
+    again carries it (on ice, 1450-2500 N m after a slow start of a run on a busy core,
     and the wheel locked).
 
     ``cut(sample, now_ns, torque)`` before each answer (steady clock; ``torque``: the
-    integrator's now): sample k is published at ``p0 + k dt`` plus the simulator's own
-    slips, so ``D = now - k dt`` is the answer's lateness up to a constant, and it only
-    falls when samples are answered faster than they are produced, i.e. when a backlog is
-    worked off (a slip of the simulator raises it). A fall of more than ``timeout`` below
-    its highest value since the last cut proves the answer at that highest value was at
-    least ``timeout`` late: the actuator had released it and what followed. The result is
-    then the integrator's torque at that answer, where the backlog began (the caller cuts
-    the integrator to it: anti-windup by holding at the law's last operating torque, not
-    a cut to 0, which would make every short stall a new first application), else None.
-    A lower bound on the
-    lateness, so it never fires on answers that were applied; during a long backlog it
-    fires every ``timeout`` of it, always back to the torque before the backlog, so what
-    winds up between two cuts is at most ``timeout`` of the law's torque rate. Lockstep
-    has no such timeout: never call it there (the offline loop's numbers would change)."""
+    integrator's now). Sample k is published at ``p0 + k dt`` plus the simulator's slips
+    so far, so ``D_k = now - k dt`` is the answer's lateness up to a constant that a slip
+    only raises. Hence for any later answer k, ``D_j - D_k`` is a lower bound on the plant
+    time answer j was late (a slip in between only lowers the bound; the simulator's slips
+    never make an answer look late). Answer j is **proven** late once a later answer has
+    ``D_k < D_j - timeout``: the actuator had released it and all that followed it, so the
+    result is the integrator's torque before the first answer proven late (the caller cuts
+    the integrator to it: anti-windup by going back to the law's last applied operating
+    torque, not a cut to 0, which would make every short stall a new first application),
+    else None.
+
+    The first answer above a threshold is a prefix maximum of D, so a stack of the prefix
+    maxima (increasing D, with the torque before each) finds it: the records above
+    ``D_k + timeout`` are popped and the earliest of them is the answer. It holds however
+    the lateness came: a stall (one jump of D, then the backlog worked off) or a controller
+    slower than the samples for a while (D rising for hundreds of samples, all wound up,
+    then falling: the proof reaches back to where the rise passed the timeout, not to its
+    top). During a long backlog it fires again every ``timeout`` of it, back to the same
+    torque or an earlier one, so what winds up between two cuts is at most ``timeout`` of
+    the law's torque rate. Lockstep has no such timeout: never call it there (the offline
+    loop's numbers would change)."""
 
     timeout: float  # [s] the actuator's command timeout
     dt: float       # control period [s]
-    _highest: float | None = None  # the highest D [s] since the last cut
-    _torque: float = 0.0           # the integrator's torque at that answer [N m]
+    # prefix maxima since the run began: (D [s], the integrator's torque before it [N m])
+    _records: deque = field(default_factory=lambda: deque(maxlen=LATE_RECORDS))
 
     def cut(self, sample: int, now_ns: int, torque: float) -> float | None:
         late = now_ns * 1e-9 - sample * self.dt
-        if self._highest is None or late > self._highest:
-            self._highest, self._torque = late, torque
-            return None
-        if self._highest - late > self.timeout:
-            self._highest = late
-            return self._torque
-        return None
+        records, cut = self._records, None
+        while records and records[-1][0] - late > self.timeout:
+            cut = records.pop()[1]
+        if not records or late > records[-1][0]:
+            records.append((late, torque if cut is None else cut))
+        return cut
 
     def reset(self) -> None:
         """A new run (its sample 0 is published at another time)."""
-        self._highest, self._torque = None, 0.0
+        self._records.clear()
+
+
+# answers whose torque is kept to go back to (a second at 1 kHz: the status that says the
+# actuator released comes with the samples of its moment, however far behind they are read)
+RELEASE_RECORDS = 1024
+
+
+@dataclass
+class ReleasedActuator:
+    """Realtime: the actuator says it releases this wheel's commands (the simulator's
+    ``status``, published as its ``fallback`` changes): hold the torque integrator.
+
+    A controller that is starved but keeps the samples' pace, its answers a steady 25-50 ms
+    late, is never proven late by :class:`LateAnswers` (its lateness does not fall), yet
+    the actuator releases every answer (older than ``timeout``), and the law winds its
+    integrator up on the released wheel's slip (on ice, to 2500 N m in half a second; the
+    first answer in time again locked the wheel). The actuator knows; the status says so.
+
+    ``answer(sample, torque)`` before each answer (``torque``: the integrator's now)
+    returns the torque to cut the integrator to, or None. ``report(released, sample,
+    torque)`` with each status: released at plant sample S means no answer to a sample
+    from ``S - timeout/dt`` on had come, so the hold is the integrator's torque before it
+    answered that sample (its torque now if it has not got that far); it lasts until a
+    status says the actuator applies the commands again."""
+
+    timeout: float  # [s] the actuator's command timeout
+    dt: float       # control period [s]
+    hold: float | None = None  # [N m] while released
+    # (sample, the integrator's torque before answering it) of the latest answers
+    _answers: deque = field(default_factory=lambda: deque(maxlen=RELEASE_RECORDS))
+
+    def answer(self, sample: int, torque: float) -> float | None:
+        self._answers.append((sample, torque))
+        return self.hold
+
+    def report(self, released: bool, sample: int, torque: float) -> None:
+        if not released:
+            self.hold = None
+            return
+        if self.hold is not None:
+            return
+        first = sample - math.ceil(self.timeout / self.dt - 1e-9)
+        self.hold = torque
+        for answered, before in reversed(self._answers):
+            if answered < first:
+                break
+            self.hold = before
+
+    def reset(self) -> None:
+        """A new run."""
+        self.hold = None
+        self._answers.clear()

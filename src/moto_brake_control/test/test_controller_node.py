@@ -286,3 +286,42 @@ def test_the_same_backlog_in_lockstep_is_answered_as_offline(driver, monkeypatch
     got = _backlog_torques(driver, monkeypatch, SimulatorStatus.MODE_LOCKSTEP)
     assert not any(late for _, late in got)
     assert got[-1][0] > 5.0 * max(torque for torque, _ in got[:21])
+
+
+def test_a_status_that_says_the_actuator_releases_holds_the_integrator(driver, monkeypatch):
+    """Answers that keep the samples' pace by the steady clock (nothing proves them late)
+    while the simulator's status says the actuator releases the front's commands, as it
+    does for a controller a steady 30 ms behind: the law's torque stops ramping, held at its
+    torque before the answers the actuator had not had, each state flagged FAULT_LATE,
+    until a status says the commands are applied again."""
+    import itertools
+    from types import SimpleNamespace
+
+    from moto_brake_msgs.msg import SimulatorStatus
+    from moto_brake_control.nodes import slip_controller
+    from moto_brake_ros.qos import status_qos
+
+    ticks = itertools.count()
+    monkeypatch.setattr(slip_controller, "time", SimpleNamespace(
+        monotonic_ns=lambda: 5_000_000_000 + next(ticks) * 1_000_000))
+    status = driver.node.create_publisher(SimulatorStatus, "/moto/status", status_qos())
+
+    def say(fallback: int, sample: int) -> None:
+        status.publish(SimulatorStatus(mode=SimulatorStatus.MODE_REALTIME,
+                                       state=SimulatorStatus.STATE_RUNNING,
+                                       sample=sample, fallback=fallback))
+        spin_until(driver.executor, lambda: driver.ctrl._realtime and (
+            driver.ctrl._released.hold is not None) == bool(fallback), 5, "the status")
+
+    say(0, 0)
+    ramp = [driver.send(slip=0.0) for _ in range(60)]
+    assert not any(s.fault_flags & SlipControllerState.FAULT_LATE for s in ramp)
+    assert ramp[-1].torque > ramp[30].torque > 0.0
+    say(SimulatorStatus.FALLBACK_FRONT, 60)   # nothing answering sample 40 on had come
+    held = [driver.send(slip=0.0) for _ in range(100)]
+    assert all(s.fault_flags & SlipControllerState.FAULT_LATE for s in held)
+    assert max(s.torque for s in held) <= ramp[40].torque + 1e-9
+    say(0, 160)
+    again = [driver.send(slip=0.0) for _ in range(30)]
+    assert not any(s.fault_flags & SlipControllerState.FAULT_LATE for s in again)
+    assert again[-1].torque > held[-1].torque

@@ -1,6 +1,6 @@
 """The controller's sample watchdog: steady-clock liveness, fail-safe only where plant time
 passes without the controller (realtime), never in lockstep."""
-from moto_brake_control.watchdog import LateAnswers, SampleWatchdog
+from moto_brake_control.watchdog import LateAnswers, ReleasedActuator, SampleWatchdog
 
 MS = 1_000_000
 
@@ -63,6 +63,24 @@ def test_a_backlog_worked_off_is_cut_back_to_where_it_began_once_per_timeout_of_
     assert _cuts(late, in_time) == []
 
 
+def test_a_controller_slower_than_the_samples_is_cut_back_to_where_it_fell_behind():
+    """A controller starved from the start of a run (1.5 ms an answer for 300 samples: its
+    lateness rises 0.5 ms a sample, to 150 ms), then catching up at 0.2 ms an answer: its
+    torque wound up on the released wheel all the way (the first command in time again
+    locked the wheel on ice). The cuts go back to the torque before the first answer that
+    was more than the timeout late (sample 41: 20.5 ms), not to the top of the rise."""
+    late = LateAnswers(timeout=0.02, dt=0.001)
+    slow = _answer_times(range(0, 300), 0.0, 1.5)
+    catching_up = _answer_times(range(300, 488), 450.0, 0.2)   # 0.4 ms late at 487
+    in_time = _answer_times(range(488, 1000), 488.4, 1.0)
+    assert _cuts(late, slow) == []      # nothing proves a rising lateness late yet
+    cuts = _cuts(late, catching_up)
+    assert cuts and cuts[-1][1] == 10.0 * 41
+    # each cut reaches further back as the proof grows, never forward
+    assert [c for _, c in cuts] == sorted((c for _, c in cuts), reverse=True)
+    assert _cuts(late, in_time) == []
+
+
 def test_a_stall_mid_run_is_cut_back_to_its_torque_before_and_reset_forgets_the_run():
     late = LateAnswers(timeout=0.02, dt=0.001)
     before = _answer_times(range(0, 500), 1000.0, 1.0)
@@ -72,3 +90,29 @@ def test_a_stall_mid_run_is_cut_back_to_its_torque_before_and_reset_forgets_the_
     assert _cuts(late, queue)[:1] == [(521, 5000.0)]   # where the queue began: sample 500
     late.reset()  # a new run: its sample 0 comes at a new time
     assert _cuts(late, _answer_times(range(0, 100), 9000.0, 1.0)) == []
+
+
+def test_a_released_actuator_holds_the_integrator_at_its_torque_before_the_release():
+    """The status says the actuator released from plant sample 300 on (no answer to sample
+    280 or later had come): the hold is the torque before the answer to sample 280, kept
+    whatever the law winds up to until a status says the commands are applied again."""
+    held = ReleasedActuator(timeout=0.02, dt=0.001)
+    torque = [10.0 * k for k in range(1000)]
+    assert all(held.answer(k, torque[k]) is None for k in range(0, 305))
+    held.report(True, 300, torque[305])
+    assert held.hold == torque[280]
+    assert all(held.answer(k, torque[k]) == torque[280] for k in range(305, 600))
+    held.report(True, 400, torque[600])        # still released: the hold stays
+    assert held.hold == torque[280]
+    held.report(False, 610, torque[600])       # applied again
+    assert held.answer(600, torque[600]) is None
+
+
+def test_a_controller_further_behind_than_the_timeout_holds_its_torque_now():
+    held = ReleasedActuator(timeout=0.02, dt=0.001)
+    for k in range(0, 250):
+        held.answer(k, 5.0 * k)
+    held.report(True, 300, 5.0 * 250)   # it has answered up to 249 < 280: nothing to undo
+    assert held.hold == 5.0 * 250
+    held.reset()
+    assert held.hold is None and held.answer(0, 0.0) is None

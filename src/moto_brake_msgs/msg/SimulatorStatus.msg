@@ -1,5 +1,6 @@
-# Run status and timing diagnostics of the simulator, published about 10 times a second
-# and once more when a run ends. header.frame_id base_link (the vehicle it describes).
+# Run status and timing diagnostics of the simulator, published about 10 times a second,
+# as an actuator's fallback changes (realtime), and once more when a run ends.
+# header.frame_id base_link (the vehicle it describes).
 
 uint8 MODE_LOCKSTEP=0
 uint8 MODE_REALTIME=1
@@ -30,7 +31,8 @@ uint64 rejected_messages   # messages refused: undecodable, or a command with a 
 uint8 FALLBACK_FRONT=1
 uint8 FALLBACK_REAR=2
 uint8 fallback             # FALLBACK_* bits: that actuator ignores its command now (realtime:
-                           #   the command is older than command_timeout) and releases
+                           #   the command is older than command_timeout) and releases;
+                           #   published as it changes (a controller holds its integrator)
 uint64 fallback_front      # realtime: periods the front actuator spent on its fallback
 uint64 fallback_rear       # realtime: periods the rear actuator spent on its fallback
 uint64 observer_holds      # lockstep: samples held back until an observer caught up

@@ -29,7 +29,8 @@ uint32 FAULT_SETPOINT=16   # the last set-point received was outside [0, 1): ref
 uint32 FAULT_REJECTED=32   # messages refused since the previous state (undecodable, sample
                            #   index out of range, set-point outside [0, 1)): rejected_messages
 uint32 FAULT_LATE=64       # realtime: answers came too late for the actuator's command timeout
-                           #   (a backlog worked off): the torque integrator was cut to the release
+                           #   (a backlog worked off, or the simulator's status says the actuator
+                           #   released them): the torque integrator is held at its torque before
 
 std_msgs/Header header     # stamp: sample time t_k
 uint64 sample              # sample index k answered

@@ -88,7 +88,7 @@ from moto_brake_control.input_check import (FAULT_LATE, SetpointGate, rider_dema
                                             rider_for, state_flags)
 from moto_brake_control.sample_sync import Repeat, SampleAssembler
 from moto_brake_control.replay import config_document
-from moto_brake_control.watchdog import LateAnswers, SampleWatchdog
+from moto_brake_control.watchdog import LateAnswers, ReleasedActuator, SampleWatchdog
 from moto_brake_ros import imu, scheduling
 from moto_brake_ros.actuator import COMMAND_TIMEOUT
 from moto_brake_ros.frames import wheel_frame
@@ -106,6 +106,10 @@ STATE_FIELDS = HEADER_FIELDS + ("sample", "wheel", "controller", "phase", "mode"
                          "z_max", "alpha", "gain", "torque_rate", "torque", "vehicle_speed",
                          "fault_flags", "region_switches") + ESTIMATE_FIELDS + (
                              "rejected_messages",)
+
+
+# statuses a controller that is behind keeps unread (10 Hz and the actuator's changes)
+STATUS_READER_DEPTH = 64
 
 
 class SlipControllerNode(Node):
@@ -265,9 +269,13 @@ class SlipControllerNode(Node):
         self.rider = math.nan
         self.create_subscription(Float64, per_wheel(RIDER_DEMAND, self.wheel), self._on_rider,
                                  qos)
-        # the simulator's pacing mode decides what the watchdog does (..watchdog); taken
-        # raw: a status that does not deserialize is counted, not raised
-        self.create_subscription(SimulatorStatus, "status", self._on_status, status_qos(),
+        # the simulator's pacing mode decides what the watchdog does (..watchdog), and its
+        # actuator's fallback whether the integrator is held; taken raw: a status that does
+        # not deserialize is counted, not raised. Deeper than the writer's latched one: a
+        # controller that is behind reads each status in its turn, not only the newest.
+        status_reader = status_qos()
+        status_reader.depth = STATUS_READER_DEPTH
+        self.create_subscription(SimulatorStatus, "status", self._on_status, status_reader,
                                  raw=True)
         self._last_input: Any = None
         self._answer: tuple | None = None  # the command of the last answered sample
@@ -277,8 +285,12 @@ class SlipControllerNode(Node):
         self.watchdog = SampleWatchdog(self.stale_timeout, self.core.dt)
         # realtime only (the status says so): answers too late for the actuator
         self._late = LateAnswers(self.command_timeout, self.core.dt)
+        self._released = ReleasedActuator(self.command_timeout, self.core.dt)
+        self._fallback_bit = SimulatorStatus.FALLBACK_FRONT if self.wheel == "front" else \
+            SimulatorStatus.FALLBACK_REAR
         self._realtime = False
         self.late_holds = 0  # times the integrator was held back for that
+        self.release_holds = 0  # times the actuator said it released this wheel's commands
         self._silence_reported = False
         # A steady timer on the steady clock: it costs nothing per sample and runs when
         # sim time stands still.
@@ -376,21 +388,25 @@ class SlipControllerNode(Node):
     def _hold_if_late(self, sample: int) -> int:
         """Realtime: once this controller's answers are known to have come too late to be
         applied (a backlog worked off: :class:`~moto_brake_control.watchdog.LateAnswers`),
-        cut the law's torque integrator back to where it was when the backlog began;
-        FAULT_LATE for this sample's state if so."""
+        cut the law's torque integrator back to where it was before the first of them; while
+        the simulator's status says the actuator releases them
+        (:class:`~moto_brake_control.watchdog.ReleasedActuator`), hold it there; FAULT_LATE
+        for this sample's state if either."""
         if not self._realtime:
             return 0
         torque = self._late.cut(sample, time.monotonic_ns(), self.core.T)
-        if torque is None:
-            return 0
-        self.core.T = min(self.core.T, torque)
-        self.late_holds += 1
-        self.get_logger().warning(
-            f"answers more than {self.command_timeout:g} s late (a backlog worked off): "
-            "the actuator had released them; the torque integrator is held at "
-            f"{torque:.0f} N m, where the backlog began ({self.late_holds} so far)",
-            throttle_duration_sec=1.0)
-        return FAULT_LATE
+        if torque is not None:
+            self.core.T = min(self.core.T, torque)
+            self.late_holds += 1
+            self.get_logger().warning(
+                f"answers more than {self.command_timeout:g} s late (a backlog worked off): "
+                "the actuator had released them; the torque integrator is held at "
+                f"{torque:.0f} N m, where it was before them ({self.late_holds} so far)",
+                throttle_duration_sec=1.0)
+        held = self._released.answer(sample, self.core.T)
+        if held is not None:
+            self.core.T = min(self.core.T, held)
+        return FAULT_LATE if torque is not None or held is not None else 0
 
     def _on_rider(self, msg) -> None:
         self.rider = rider_demand(msg.data)
@@ -414,6 +430,7 @@ class SlipControllerNode(Node):
             self._estimate = no_estimate(self.speed_source)
         self._last_input = None
         self._late.reset()
+        self._released.reset()
 
     def _on_status(self, data: bytes) -> None:
         from rclpy.serialization import deserialize_message
@@ -425,6 +442,16 @@ class SlipControllerNode(Node):
             return
         self.watchdog.lockstep = status.mode == SimulatorStatus.MODE_LOCKSTEP
         self._realtime = status.mode == SimulatorStatus.MODE_REALTIME
+        if self._realtime and status.state == SimulatorStatus.STATE_RUNNING:
+            released = bool(status.fallback & self._fallback_bit)
+            if released and self._released.hold is None:
+                self.release_holds += 1
+                self.get_logger().warning(
+                    f"the actuator releases this wheel's commands (sample {status.sample}: "
+                    f"they come more than {self.command_timeout:g} s late): the torque "
+                    f"integrator is held until it applies them again ({self.release_holds} "
+                    "so far)", throttle_duration_sec=1.0)
+            self._released.report(released, status.sample, self.core.T)
 
     def _watchdog(self) -> None:
         last = self._last_input

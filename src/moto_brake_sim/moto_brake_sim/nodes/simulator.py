@@ -8,7 +8,8 @@ Publishes (relative to the namespace, default ``/moto``): per sample k ``wheel_s
 the scenario's set-point changes, naming the samples it holds for; likewise
 ``rider_profile/front|rear`` (RiderDemand) where a scenario with a ``rider:`` profile
 changes its demand (:mod:`.rider`); ``/clock`` every
-``clock_period``; ``status`` (SimulatorStatus, 10 Hz and at the end; TRANSIENT_LOCAL).
+``clock_period``; ``status`` (SimulatorStatus, 10 Hz, as an actuator's fallback changes (realtime), and at
+the end; TRANSIENT_LOCAL).
 Subscribes: ``brake_torque/front|rear`` (BrakeTorqueCommand), ``observer_progress``
 (ObserverProgress: how far a recorder or probe has taken the run).
 Services: ``~/start``, ``~/reset`` (std_srvs/Trigger).
@@ -401,6 +402,11 @@ class SimulatorNode(Node):
         except Exception as exc:  # the model refuses an invalid state: report, don't die
             self._finish(True, f"model failed: {exc}")
             return False
+        if self.mode == "realtime" and self.actuator.on_fallback != self._fallback_published:
+            # as it happens, not at the next 10 Hz status: a controller that fell behind
+            # holds its torque integrator while its commands are released
+            # (moto_brake_control.watchdog.ReleasedActuator)
+            self._publish_status()
         if self.sim.done:
             self._finish(False, self.sim.end_reason())
             return False
@@ -577,6 +583,7 @@ class SimulatorNode(Node):
                               actuator=self.actuator, observers=self.observers)
 
     def _publish_status(self) -> None:
+        self._fallback_published = list(self.actuator.on_fallback)
         self.status_pub.publish(self.status())
 
 
