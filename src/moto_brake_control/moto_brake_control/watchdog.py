@@ -66,8 +66,8 @@ class LateAnswers:
     that was descheduled, starved or stopped works through its queued samples afterwards,
     and the slip of those samples is the released wheel's: the law's torque integrator
     winds up on commands that were never applied, and the first command that is in time
-    again carries it (on ice, 1450-2500 N m after a slow start of a run on a busy core,
-    and the wheel locked).
+    again carries it (on ice, a torque for a dry road after a slow start of a run on a
+    busy core, and the wheel locked).
 
     ``cut(sample, now_ns, torque)`` before each answer (steady clock; ``torque``: the
     integrator's now). Sample k is published at ``p0 + k dt`` plus the simulator's slips
@@ -124,8 +124,8 @@ class ReleasedActuator:
     A controller that is starved but keeps the samples' pace, its answers a steady 25-50 ms
     late, is never proven late by :class:`LateAnswers` (its lateness does not fall), yet
     the actuator releases every answer (older than ``timeout``), and the law winds its
-    integrator up on the released wheel's slip (on ice, to 2500 N m in half a second; the
-    first answer in time again locked the wheel). The actuator knows; the status says so.
+    integrator up on the released wheel's slip (on ice, up to the brake's limit; the first
+    answer in time again locked the wheel). The actuator knows; the status says so.
 
     ``answer(sample, torque)`` before each answer (``torque``: the integrator's now)
     returns the torque to cut the integrator to, or None. ``report(released, sample,

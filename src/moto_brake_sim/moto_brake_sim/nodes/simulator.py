@@ -8,8 +8,8 @@ Publishes (relative to the namespace, default ``/moto``): per sample k ``wheel_s
 the scenario's set-point changes, naming the samples it holds for; likewise
 ``rider_profile/front|rear`` (RiderDemand) where a scenario with a ``rider:`` profile
 changes its demand (:mod:`.rider`); ``/clock`` every
-``clock_period``; ``status`` (SimulatorStatus, 10 Hz, as an actuator's fallback changes (realtime), and at
-the end; TRANSIENT_LOCAL).
+``clock_period``; ``status`` (SimulatorStatus, 10 Hz, as an actuator's fallback changes
+(realtime), and at the end; TRANSIENT_LOCAL).
 Subscribes: ``brake_torque/front|rear`` (BrakeTorqueCommand), ``observer_progress``
 (ObserverProgress: how far a recorder or probe has taken the run).
 Services: ``~/start``, ``~/reset`` (std_srvs/Trigger).
@@ -248,6 +248,7 @@ class SimulatorNode(Node):
         self.observers = ObserverPacing(self.observer_lead, self.observer_timeout)
         self._held = False  # lockstep: the next sample waits for an observer
         self.actuator = CommandTimeout(self.dt, self.command_timeout)
+        self._fallback_published = list(self.actuator.on_fallback)  # as the last status said
         self.last_command_sample = self.actuator.last_sample
         self.jitter = RecentValues()
         self.latency = RecentValues()
