@@ -4,13 +4,13 @@ against the road profile the run ended on, and no declaration before it.
 
 At 10 m/s the wheel's slip dynamics outrun the tyre's relaxation, so the residual of a
 jump is lower and longer than at 25 m/s; the CUSUM jump test (docs/control.md, "Mu jump")
-is what declares these. Two rear wheels cannot see their road change within 100 ms and are
+is what declares these. One rear wheel cannot see its road change within 100 ms and is
 pinned as such (strict xfail: a fix shows up as a pass): the rear of dry -> wet asphalt is
 braked at a slip below 0.01 for 0.2 s after the change (dry and wet asphalt carry the same
-mu there), and the rear of wet -> dry asphalt: as the front meets the new road the
-bike's deceleration steps and the rear's slip swings through zero and back; the residual
-of that swing is declared as a jump ~40 ms before the rear gets there, and the restarted
-search does not arm the test in time for the real change (docs/control.md, "Limits").
+mu there). The rear of wet -> dry asphalt: as the front meets the new road the bike's
+deceleration steps and the rear's slip swings through zero and back; the swing must not
+be declared before the rear gets there (it was, ~40 ms early, while it could pull the
+speed estimate up: docs/control.md, "Limits").
 
 At 25 m/s the rear of wet cobblestone -> dry asphalt is pinned too: there the front's
 force step made the rear's load estimate read light for ~10 ms (the pitch term's
@@ -53,9 +53,7 @@ def _figures(jump: tuple[str, str], at_v: float = 10.0) -> dict:
 
 WHEELS = [(("dry_asphalt", "wet_asphalt"), "front"),
           (("wet_asphalt", "dry_asphalt"), "front"),
-          pytest.param(("wet_asphalt", "dry_asphalt"), "rear",
-                       marks=pytest.mark.xfail(strict=True, reason="the rear's slip "
-                                               "swing is declared before the change")),
+          (("wet_asphalt", "dry_asphalt"), "rear"),
           (("dry_asphalt", "wet_cobblestone"), "front"),
           pytest.param(("dry_asphalt", "wet_asphalt"), "rear",
                        marks=pytest.mark.xfail(strict=True, reason="rear barely braked: "

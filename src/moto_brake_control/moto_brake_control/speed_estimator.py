@@ -19,8 +19,16 @@ accelerometer and wheel speed measurements", Int. J. Automotive Technology 6(5),
     below 1 m/s^2: the wheel rolls freely, ordinary update with ``R = wheel_noise^2``
     (under braking a wheel always slips a little: trusting it would bias v_hat low);
   - ``y > v_hat``: the estimate is too low (no braked wheel runs faster than the
-    vehicle), update with 10x the noise (the hub's own pitch motion also shows there);
+    vehicle for long), update with 10x the noise: the hub's own pitch motion shows there,
+    and a wheel released from a deep slip overshoots the vehicle speed as the tyre's
+    deflection unwinds (by up to ~30 % for a few tens of ms at 5 m/s in the relaxation
+    model);
   - otherwise the wheels slip: no update, the estimate is the integrated acceleration.
+
+The first wheel speed initialises the estimate, and its variance to ``wheel_noise^2``:
+the estimate is a measurement from then on. Left at the prior's 1 (m/s)^2 through a
+stop's dead reckoning, the first correction (the 10x-noise rule's too) took a third or
+more of a wheel's excess at once.
 
 Limits: during a continuous slip-controlled stop both wheels slip all the time, so the
 estimate is dead reckoning from the first braked sample on: an accelerometer bias
@@ -152,6 +160,7 @@ def speed_step(sp, ss, w_f, w_r, valid_f, valid_r, ax, q, valid_imu, az, out):
             out[SO_FREE] = 0.0
             return
         ss[SS_V] = y
+        ss[SS_PVV] = sp[SP_R]               # a measurement now (module docstring)
         ss[SS_Q_PREV] = q
         out[SO_V] = y
         out[SO_A] = 0.0

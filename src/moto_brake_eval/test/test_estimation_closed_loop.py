@@ -1,5 +1,7 @@
 """The estimators (speed, friction, auto set-point) on the simulator's roads and in closed loop."""
 
+import math
+
 import pytest
 from moto_brake_control.estimation_config import EstimationConfig
 from moto_brake_control.friction_estimator import FrictionEstimator, burckhardt
@@ -216,3 +218,40 @@ def test_noisy_wheel_sensors_do_not_drive_the_speed_estimate_up(scenario, contro
     rec = run_offline(sc, controller)
     assert rec.stopped
     assert speed_error_rms(rec) <= 0.02
+
+
+def _overshoot_pull(overshoot: float) -> float:
+    """How far the speed estimate rises above the vehicle speed while, after 3 s of dead
+    reckoning through slipping wheels, the bike brakes at 3 m/s^2 and the front wheel,
+    released, overshoots the vehicle speed by ``overshoot`` x v in a damped 10 Hz swing
+    (the tyre's deflection unwinding: the relaxation model does this at low speed)."""
+    est = SpeedEstimator(EstimationConfig(), VEH.r_f, VEH.r_r, DT, VEH.g)
+    v = 25.0
+    for k in range(3000):
+        a = -7.0 if k else 0.0
+        v += a * DT
+        slip = min(1.0, k / 50) * 0.1
+        est.step(v * (1 - slip) / VEH.r_f, v * (1 - 1.5 * slip) / VEH.r_r, True, True, a,
+                 0.0, True)
+    assert abs(est.v - v) < 0.01
+    worst = 0.0
+    for k in range(300):
+        v -= 3.0 * DT
+        swing = 1.0 + overshoot * math.exp(-k * DT / 0.04) * math.sin(2 * math.pi * k * DT / 0.1)
+        est.step(v * swing / VEH.r_f, v * 0.85 / VEH.r_r, True, True, -3.0, 0.0, True)
+        worst = max(worst, est.v - v)
+    return worst
+
+
+def test_the_first_wheel_speed_is_a_measurement_of_the_speed():
+    """The estimate starts at the first wheel speed with that speed's variance: a wheel
+    faster than the estimate after a stop's dead reckoning (a released wheel's overshoot,
+    the rear's swing through zero slip at a mu jump) then pulls it only as the 10x-noise
+    rule says. With the prior's 1 (m/s)^2 left standing, such an overshoot pulled the
+    estimate 1.5 m/s high in a validation run and the controllers released both brakes on
+    the slip they then saw (the bike crept; `test_validation_creep`). Released at 4 m/s,
+    the estimate follows less than a third of the swing's first crest (4 m/s x 0.29 x
+    ~0.54, ~0.6 m/s above v); with the prior's variance it followed most of it."""
+    crest = 4.0 * 0.29 * math.exp(-0.025 / 0.04)
+    assert _overshoot_pull(0.0) < 0.01     # the trapezoid's half sample of the step in a
+    assert _overshoot_pull(0.29) < crest / 3.0
