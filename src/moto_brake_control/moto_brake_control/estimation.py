@@ -181,7 +181,7 @@ class WheelEstimation:
                  cutout_speed: float = 3.0):
         self.config = config or EstimationConfig()
         self.friction = FrictionEstimator(self.config, wheel, vehicle, dt)
-        self.policy = AutoSetpoint(self.config, dt)
+        self.policy = AutoSetpoint(self.config, dt, front=wheel == "front")
         self.auto = self.config.setpoint_policy == "auto"
         self.v_min = float(cutout_speed)
         self.boost_step = self.config.prefill_rate * float(dt)

@@ -14,8 +14,14 @@ the same way):
   itself at or above the target, the slip below the target earlier in the same search
   and 30 regression samples since the start (the data then
   reach beyond the point the policy will sit at, so the target is interpolated, not
-  extrapolated); with ``search_window`` > 0 the search also needs the evidence of the
-  measured data that mu has stopped rising with the slip (`search_evidence`);
+  extrapolated); on the front wheel at least ``search_min_front`` of them: the first
+  application's pre-fill runs the slip past lambda* and the law pulls it back within
+  ~0.1-0.2 s, and a fit of that transient put the target of a flat curve (dry
+  cobblestone, peak 0.40) below 0.05, which ended the search there and left lambda* to
+  climb at ``track_rate`` (the rear, light under a hard front brake, locked when its
+  pre-fill, which ends with the search, ran that long); with ``search_window`` > 0 the
+  search also needs the evidence of the measured data that mu has stopped rising with
+  the slip (`search_evidence`);
 * TRACK - lambda* follows the fitted target slip (the smallest slip where mu is
   ``(1 - margin)`` of its fitted peak) plus a learnt offset, with the rate limit
   ``track_rate``; the estimator's jump test is armed. The offset comes from a
@@ -59,8 +65,8 @@ PHASE_NAMES = ("SEARCH", "TRACK")
 # pp: parameters of `policy_step`
 (PP_SEARCH_START, PP_SEARCH_RATE, PP_DT, PP_SLIP_CAP, PP_CONFIRM, PP_TRACK_RATE,
  PP_RESTART, PP_PROBE_SLIP, PP_PROBE_N, PP_PROBE_GAIN, PP_SEARCH_N, PP_SEARCH_SLOPE,
- PP_SEARCH_HOLD) = range(13)
-PP_SIZE = 13
+ PP_SEARCH_HOLD, PP_MIN_SAMPLES) = range(14)
+PP_SIZE = 14
 # ps: state; the probe's: PS_OFFSET learnt offset, PS_PROBING 1 in a window at
 # lambda* + probe_slip, PS_PN samples of the window, PS_PSUM / PS_PCNT the sum and count
 # of its measured mu after the settling, PS_MU_BASE the previous window's mean
@@ -87,7 +93,8 @@ LEAD_FILTER = 20.0
 EVIDENCE_SLIP = 0.01
 
 
-def policy_params(config: EstimationConfig, dt: float) -> np.ndarray:
+def policy_params(config: EstimationConfig, dt: float, front: bool = False) -> np.ndarray:
+    """``pp`` of :func:`policy_step` for the front (``front``) or the rear wheel."""
     c = config
     pp = np.zeros(PP_SIZE)
     pp[PP_SEARCH_START], pp[PP_SEARCH_RATE], pp[PP_DT] = c.search_start, c.search_rate, dt
@@ -98,6 +105,8 @@ def policy_params(config: EstimationConfig, dt: float) -> np.ndarray:
     pp[PP_SEARCH_N] = round(c.search_window / dt)   # 0: no evidence test
     pp[PP_SEARCH_SLOPE] = c.search_slope
     pp[PP_SEARCH_HOLD] = 1.0 if c.search_hold else 0.0
+    pp[PP_MIN_SAMPLES] = max(MIN_SAMPLES, round(c.search_min_front / dt)) if front \
+        else MIN_SAMPLES
     return pp
 
 
@@ -270,7 +279,7 @@ def policy_step(pp, ps, fo, active):
         # wheel speed, or the first application's overshoot, put a raw sample past a
         # young fit's target and ended the search long before the peak of a flat curve
         if updated and math.isfinite(tgt) and ps[PS_SLIP_LP] >= tgt + pp[PP_CONFIRM] \
-                and sp >= tgt and fo[FO_SAMPLES] >= MIN_SAMPLES \
+                and sp >= tgt and fo[FO_SAMPLES] >= pp[PP_MIN_SAMPLES] \
                 and ps[PS_LOW] <= tgt - pp[PP_CONFIRM]:
             ps[PS_FIT_END] = 1.0
             if flat:
@@ -297,10 +306,10 @@ class AutoSetpoint:
     """The policy of one wheel; the sample is the compiled :func:`policy_step` on the
     arrays ``pp`` (parameters) and ``ps`` (state)."""
 
-    def __init__(self, config: EstimationConfig | None, dt: float):
+    def __init__(self, config: EstimationConfig | None, dt: float, front: bool = False):
         self.config = config or EstimationConfig()
         self.dt = float(dt)
-        self.pp = policy_params(self.config, self.dt)
+        self.pp = policy_params(self.config, self.dt, front)
         self.ps = np.zeros(PS_SIZE)
         self._fo = np.zeros(FO_SIZE)
         self.reset()

@@ -110,3 +110,35 @@ def test_with_search_hold_the_ramp_waits_while_the_slip_runs_ahead(hold):
         assert ps[PS_SETPOINT] < start + 0.02, ps[PS_SETPOINT]
     else:
         assert ps[PS_SETPOINT] > 0.2, ps[PS_SETPOINT]
+
+
+def _first_search(front: bool):
+    """`_search` of dry cobblestone with the fit's target at 0.035 from the start (a young
+    fit of the first application's transient), `abs`'s search_min_front, for one wheel."""
+    cfg = EstimationConfig(setpoint_policy="auto", search_start=0.055, search_rate=0.86,
+                           search_min_front=0.2)
+    pp = policy_params(cfg, DT, front=front)
+    ps = np.zeros(PS_SIZE)
+    policy_reset(pp, ps)
+    fo = np.zeros(FO_SIZE)
+    sp = ps[PS_SETPOINT]
+    for k in range(1000):
+        slip = sp if k >= 5 else 0.0          # the wheel rolls freely before the brake
+        fo[FO_SLIP], fo[FO_MU] = slip, _mu(COBBLE, slip)
+        fo[FO_TARGET], fo[FO_UPDATED], fo[FO_SAMPLES] = 0.035, 1.0, k + 1
+        sp = policy_step(pp, ps, fo, True)
+        if ps[PS_PHASE] == TRACK:
+            return k + 1, sp
+    return None, sp
+
+
+def test_the_front_s_search_outlasts_the_first_application_s_transient():
+    """A young fit's target far below a flat curve's peak ends the rear's search as soon as
+    the low-passed slip has passed it (~30 samples), the front's only after
+    search_min_front (0.2 s) of fit data, by when the ramp has taken lambda* 0.86 /s
+    further up the curve for every sample in between."""
+    n_rear, sp_rear = _first_search(front=False)
+    n_front, sp_front = _first_search(front=True)
+    assert n_rear is not None and 30 <= n_rear < 50
+    assert n_front == 200
+    assert sp_front - sp_rear == pytest.approx(0.86 * (n_front - n_rear) * DT, rel=1e-6)

@@ -47,6 +47,7 @@
       confirm_slip: 0.01
       search_window: 0.0   # the search's evidence test off: it ends dry cobblestone's early searches, but on the campaigns none of its variants passed (docs/control.md, Limits): alone it locked rears on dry asphalt; with prefill_fit_end one more rear-lift run and more missed rear jumps in the suite; with search_hold too a lock in the suite
       prefill_fit_end: true   # inert while search_window is 0 (the fit's end is the search's end); with it, the pre-fill ends at the fit's end test
+      search_min_front: 0.2  # the front's search runs past the first application's transient (setpoint_policy)
       search_hold: false      # with search_window: the ramp waits while the slip runs ahead of lambda* (snow); off: it cost the suite a lock event
       slip_cap: 0.45
       track_rate: 0.22637409470260533   # tuned
