@@ -29,14 +29,10 @@ def _biased_ice(seed: int):
     return base.replace(sensors=sensors, t_max=90.0)
 
 
-# seeds whose plain-mean hand-back locks (with the deep-slip dump acting down to the
-# cut-out the recent mean is lower, and seed 2's no longer does; since the jump test no
-# longer declares false jumps on noisy ice, seed 1's does not either; with the set-point's
-# probe moving lambda* on ice and the search ended on the low-passed slip, seeds 3 and 4's
-# do not, 2, 5, 7 and 8's do; with the gains of the suite+robustness tune seeds 1, 2, 6-9,
-# 11 and 12's do, and 2 hands back at 3.8 m/s; the shipped hand-back kept seeds 1-12
-# lock-free)
-@pytest.mark.parametrize("seed", [1, 6])
+# seeds whose plain-mean hand-back locks (of seeds 1-16: 2, 3, 5-7, 12, 13, 15 and 16)
+# and which hand back above 3.9 m/s; the shipped hand-back keeps all 16 lock-free (the
+# seeds change with anything that moves the stop's samples: the estimators, the gains)
+@pytest.mark.parametrize("seed", [5, 6])
 def test_ice_stop_with_a_low_speed_estimate_does_not_lock_at_the_hand_back(seed):
     scenario = _biased_ice(seed)
     abs_cfg = load_controller_config("abs")
