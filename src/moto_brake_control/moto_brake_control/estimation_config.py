@@ -88,10 +88,11 @@ class EstimationConfig:
                                 "relative rise per unit of slip (window to window)",
                                 lo=0.0, hi=100.0)
     search_min_front: float = param(0.0, "auto: the front wheel's search ends no sooner "
-                                    "than this long after its fit (re)started (a young fit "
-                                    "of the first application's transient put the target "
-                                    "far below a flat curve's peak); the rear's, and 0: "
-                                    "30 samples", "s", lo=0.0, hi=10.0)
+                                    "than this long after its fit (re)started, past the "
+                                    "first application's transient (a fit of it puts a "
+                                    "flat curve's target far below the peak); the rear's "
+                                    "search, and with 0 the front's, after 30 samples",
+                                    "s", lo=0.0, hi=10.0)
     search_hold: bool = param(False, "auto: with search_window, the search ramp waits while "
                               "the slip runs ahead of lambda* (the first application's "
                               "overshoot)")

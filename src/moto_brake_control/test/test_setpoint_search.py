@@ -35,12 +35,15 @@ def _edge(curve, q):
     return hi
 
 
-def _search(curve, target, window, bias=0.0, t_max=1.0, slip_of=None, hold=False):
+def _search(curve, target, window, bias=0.0, t_max=1.0, slip_of=None, hold=False,
+            front=False, **config):
     """Run the policy with the slip at last sample's lambda* (or ``slip_of(k, sp)``), the
     measured mu the curve's plus ``bias`` and the fit's target fixed at ``target``;
+    ``config``: further `EstimationConfig` fields, ``front``: the front wheel's policy;
     (lambda* where the search ended or None, pp, ps)."""
-    cfg = EstimationConfig(setpoint_policy="auto", search_window=window, search_hold=hold)
-    pp = policy_params(cfg, DT)
+    cfg = EstimationConfig(setpoint_policy="auto", search_window=window, search_hold=hold,
+                           **config)
+    pp = policy_params(cfg, DT, front=front)
     ps = np.zeros(PS_SIZE)
     policy_reset(pp, ps)
     fo = np.zeros(FO_SIZE)
@@ -114,22 +117,17 @@ def test_with_search_hold_the_ramp_waits_while_the_slip_runs_ahead(hold):
 
 def _first_search(front: bool):
     """`_search` of dry cobblestone with the fit's target at 0.035 from the start (a young
-    fit of the first application's transient), `abs`'s search_min_front, for one wheel."""
-    cfg = EstimationConfig(setpoint_policy="auto", search_start=0.055, search_rate=0.86,
-                           search_min_front=0.2)
-    pp = policy_params(cfg, DT, front=front)
-    ps = np.zeros(PS_SIZE)
-    policy_reset(pp, ps)
-    fo = np.zeros(FO_SIZE)
-    sp = ps[PS_SETPOINT]
-    for k in range(1000):
-        slip = sp if k >= 5 else 0.0          # the wheel rolls freely before the brake
-        fo[FO_SLIP], fo[FO_MU] = slip, _mu(COBBLE, slip)
-        fo[FO_TARGET], fo[FO_UPDATED], fo[FO_SAMPLES] = 0.035, 1.0, k + 1
-        sp = policy_step(pp, ps, fo, True)
-        if ps[PS_PHASE] == TRACK:
-            return k + 1, sp
-    return None, sp
+    fit of the first application's transient) and `abs`'s search_min_front, for one
+    wheel: (fit samples when the search ended, lambda* there)."""
+    samples = []
+
+    def slip_of(k, sp):
+        samples.append(k + 1)
+        return sp if k >= 5 else 0.0          # the wheel rolls freely before the brake
+
+    sp, _, _ = _search(COBBLE, 0.035, 0.0, slip_of=slip_of, front=front, search_start=0.055,
+                       search_rate=0.86, search_min_front=0.2)
+    return (samples[-1] if sp is not None else None), sp
 
 
 def test_the_front_s_search_outlasts_the_first_application_s_transient():
